@@ -1,0 +1,16 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rehearse::apps {
+
+/// `rehearse info ROBOT.urdf`: the joint table, mass, height and what the loader defaulted.
+void AddInfoCommand(CLI::App& app);
+
+/// `rehearse validate FILES_OR_DIRS...`: the batch safety gate.
+void AddValidateCommand(CLI::App& app);
+
+/// Runs the subcommand chosen on the command line; returns the process exit code.
+int RunSelected();
+
+}  // namespace rehearse::apps

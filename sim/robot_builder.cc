@@ -1,0 +1,703 @@
+#include "sim/robot_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "sim/mesh_shapes.h"
+
+namespace rehearse::sim {
+namespace {
+
+using core::Geometry;
+using core::Joint;
+using core::JointType;
+using core::Link;
+using core::ShapeType;
+
+// Collision margin of boxes and cylinders (m). Bullet keeps it inside these shapes, so it only
+// rounds their edges; it is capped for thin shapes (Bullet's default 0.04 m would turn a 24 mm
+// foot plate inside out).
+constexpr double kPrimitiveMargin = 0.002;
+
+// Aborts on a programming error (wrong vector sizes); not a user-input path.
+void Require(bool condition, const char* what) {
+  if (!condition) {
+    std::cerr << "rehearse::sim::SimRobot: " << what << "\n";
+    std::abort();
+  }
+}
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btQuaternion ToBt(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+Eigen::Quaterniond ToEigen(const btQuaternion& q) {
+  return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+}
+btTransform ToBt(const Eigen::Isometry3d& X) {
+  return btTransform(ToBt(Eigen::Quaterniond(X.linear()).normalized()), ToBt(X.translation()));
+}
+
+// Pose of the child link frame in the joint frame for coordinate value `value`.
+Eigen::Isometry3d JointMotion(const Joint& joint, double value) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d axis = joint.axis.normalized();
+  switch (joint.type) {
+    case JointType::kRevolute:
+    case JointType::kContinuous:
+      X.linear() = Eigen::AngleAxisd(value, axis).toRotationMatrix();
+      break;
+    case JointType::kPrismatic:
+      X.translation() = value * axis;
+      break;
+    case JointType::kFixed:
+      break;
+  }
+  return X;
+}
+
+// Mass properties gathered in one frame F: mass, first moment and inertia about F's origin.
+struct MassAccumulator {
+  double mass = 0.0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // Σ m c
+  Eigen::Matrix3d inertia_origin = Eigen::Matrix3d::Zero();  // about F's origin, F's axes
+
+  void Add(const core::Inertial& inertial, const Eigen::Isometry3d& X_F_link) {
+    if (!(inertial.mass_kg > 0.0)) return;
+    const Eigen::Matrix3d& R = X_F_link.linear();
+    const Eigen::Vector3d c = X_F_link * inertial.p_link_com;
+    mass += inertial.mass_kg;
+    first_moment += inertial.mass_kg * c;
+    inertia_origin += R * inertial.I_com_link * R.transpose() +
+                      inertial.mass_kg * (c.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                          c * c.transpose());
+  }
+};
+
+std::unique_ptr<btCollisionShape> MakeShape(const Geometry& geometry, const Link& link,
+                                            const RobotBuildOptions& options, bool* is_mesh) {
+  *is_mesh = false;
+  switch (geometry.type) {
+    case ShapeType::kBox: {
+      const Eigen::Vector3d half = 0.5 * geometry.box_size_m;
+      auto box = std::make_unique<btBoxShape>(ToBt(half));
+      box->setMargin(std::min(kPrimitiveMargin, 0.25 * half.minCoeff()));
+      return box;
+    }
+    case ShapeType::kSphere:
+      return std::make_unique<btSphereShape>(geometry.radius_m);
+    case ShapeType::kCylinder: {
+      const double half_length = 0.5 * geometry.length_m;
+      auto cylinder = std::make_unique<btCylinderShapeZ>(
+          btVector3(geometry.radius_m, geometry.radius_m, half_length));
+      cylinder->setMargin(
+          std::min(kPrimitiveMargin, 0.25 * std::min(geometry.radius_m, half_length)));
+      return cylinder;
+    }
+    case ShapeType::kMesh: {
+      if (geometry.mesh_path.empty()) {
+        throw std::runtime_error("link '" + link.name + "': mesh '" + geometry.mesh_filename +
+                                 "' was not resolved to a file");
+      }
+      *is_mesh = true;
+      const auto hull = CachedConvexHullVertices(geometry.mesh_path, options.max_hull_vertices);
+      return MakeConvexHullShape(*hull, geometry.mesh_scale, options.mesh_margin_m);
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+SimRobot::SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options)
+    : world_(world), model_(model), options_(options) {}
+
+SimRobot::~SimRobot() {
+  btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
+  for (auto& limit : limits_) dynamics->removeMultiBodyConstraint(limit.get());
+  for (auto& collider : colliders_) dynamics->removeCollisionObject(collider.get());
+  if (multibody_) dynamics->removeMultiBody(multibody_.get());
+}
+
+SimRobot& AddRobot(World& world, const core::RobotModel& model, const RobotBuildOptions& options) {
+  std::unique_ptr<SimRobot> robot(new SimRobot(&world, model, options));
+  robot->Build();
+  return world.Adopt(std::move(robot));
+}
+
+void SimRobot::Build() {
+  const auto& links = model_.links();
+  const auto& joints = model_.joints();
+  const int num_links = static_cast<int>(links.size());
+  const int nq = model_.num_positions();
+
+  // Locked joints and excluded pairs name things in the model: check them first.
+  locked_q_ = Eigen::VectorXd::Constant(nq, std::numeric_limits<double>::quiet_NaN());
+  for (const auto& [name, value] : options_.locked_joints) {
+    const int j = model_.FindJoint(name);
+    if (j < 0) {
+      throw std::invalid_argument(model_.source_path() + ": locked joint '" + name +
+                                  "': no joint of that name in robot '" + model_.name() + "'");
+    }
+    const Joint& joint = joints[static_cast<size_t>(j)];
+    if (joint.q_index < 0) {
+      throw std::invalid_argument(model_.source_path() + ": locked joint '" + name +
+                                  "': expected a moving joint, found a fixed one");
+    }
+    if (!std::isfinite(value)) {
+      throw std::invalid_argument(model_.source_path() + ": locked joint '" + name +
+                                  "': expected a finite lock position, found " +
+                                  std::to_string(value));
+    }
+    locked_q_[joint.q_index] = value;
+  }
+  std::vector<std::pair<int, int>> excluded_links;
+  for (const auto& [name_a, name_b] : options_.excluded_collision_pairs) {
+    const int a = model_.FindLink(name_a);
+    const int b = model_.FindLink(name_b);
+    for (const auto& [index, name] : {std::pair{a, name_a}, std::pair{b, name_b}}) {
+      if (index < 0) {
+        throw std::invalid_argument(model_.source_path() + ": excluded collision pair: no link '" +
+                                    name + "' in robot '" + model_.name() + "'");
+      }
+    }
+    excluded_links.emplace_back(a, b);
+  }
+
+  // Group links into Bullet bodies. A link joins its parent's body when its joint is fixed or
+  // locked and merging is on; otherwise it anchors a new body. X_anchor_link: pose of each link
+  // in its body's anchor link.
+  auto is_locked = [&](const Joint& joint) {
+    return joint.q_index >= 0 && std::isfinite(locked_q_[joint.q_index]);
+  };
+  auto rigid_value = [&](const Joint& joint) {
+    return is_locked(joint) ? locked_q_[joint.q_index] : 0.0;
+  };
+  link_body_.assign(static_cast<size_t>(num_links), -1);
+  std::vector<Eigen::Isometry3d> X_anchor_link(static_cast<size_t>(num_links),
+                                               Eigen::Isometry3d::Identity());
+  for (int l = 0; l < num_links; ++l) {
+    const Link& link = links[static_cast<size_t>(l)];
+    if (l > 0) {
+      const Joint& joint = joints[static_cast<size_t>(link.parent_joint)];
+      const bool rigid = joint.type == JointType::kFixed || is_locked(joint);
+      if (rigid && options_.merge_fixed_links) {
+        const int parent = joint.parent_link;
+        link_body_[static_cast<size_t>(l)] = link_body_[static_cast<size_t>(parent)];
+        X_anchor_link[static_cast<size_t>(l)] = X_anchor_link[static_cast<size_t>(parent)] *
+                                                joint.X_parent_joint *
+                                                JointMotion(joint, rigid_value(joint));
+        continue;
+      }
+    }
+    Body body;
+    body.anchor_link = l;
+    if (l > 0) {
+      body.joint = link.parent_joint;
+      const Joint& joint = joints[static_cast<size_t>(body.joint)];
+      body.parent_body = link_body_[static_cast<size_t>(joint.parent_link)];
+      if (!is_locked(joint)) body.q_index = joint.q_index;
+    }
+    link_body_[static_cast<size_t>(l)] = static_cast<int>(bodies_.size());
+    bodies_.push_back(body);
+  }
+  const int num_bodies = static_cast<int>(bodies_.size());
+
+  // Mass properties per body, about its centre of mass along its principal axes: Bullet's body
+  // frame. Massless bodies keep the anchor frame.
+  std::vector<MassAccumulator> mass(static_cast<size_t>(num_bodies));
+  for (int l = 0; l < num_links; ++l) {
+    mass[static_cast<size_t>(link_body_[static_cast<size_t>(l)])].Add(
+        links[static_cast<size_t>(l)].inertial, X_anchor_link[static_cast<size_t>(l)]);
+  }
+  for (int b = 0; b < num_bodies; ++b) {
+    Body& body = bodies_[static_cast<size_t>(b)];
+    const MassAccumulator& m = mass[static_cast<size_t>(b)];
+    body.mass_kg = m.mass;
+    if (!(m.mass > 0.0)) continue;
+    const Eigen::Vector3d com = m.first_moment / m.mass;
+    Eigen::Matrix3d I_com = m.inertia_origin - m.mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                         com * com.transpose());
+    I_com = 0.5 * (I_com + I_com.transpose());
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(I_com);
+    Eigen::Matrix3d R_anchor_body = eigen.eigenvectors();
+    if (R_anchor_body.determinant() < 0.0) R_anchor_body.col(2) = -R_anchor_body.col(2);
+    body.X_anchor_body.linear() = R_anchor_body;
+    body.X_anchor_body.translation() = com;
+    body.principal_inertia = eigen.eigenvalues().cwiseMax(0.0);
+  }
+  X_body_link_.resize(static_cast<size_t>(num_links));
+  for (int l = 0; l < num_links; ++l) {
+    const Body& body = bodies_[static_cast<size_t>(link_body_[static_cast<size_t>(l)])];
+    X_body_link_[static_cast<size_t>(l)] =
+        body.X_anchor_body.inverse() * X_anchor_link[static_cast<size_t>(l)];
+  }
+
+  // The multibody. Bullet link i is body i + 1; parents precede children because bodies follow
+  // the model's root-first link order.
+  const Body& base = bodies_[0];
+  multibody_ = std::make_unique<btMultiBody>(num_bodies - 1, base.mass_kg,
+                                             ToBt(base.principal_inertia), options_.fixed_base,
+                                             /*canSleep=*/false);
+  for (int b = 1; b < num_bodies; ++b) {
+    const Body& body = bodies_[static_cast<size_t>(b)];
+    const Joint& joint = joints[static_cast<size_t>(body.joint)];
+    // Frames: P parent link, J joint (= child link C at q = 0), Bp / Bc the Bullet body frames.
+    const Eigen::Isometry3d X_Bp_J = X_body_link_[static_cast<size_t>(joint.parent_link)] *
+                                     joint.X_parent_joint * JointMotion(joint, rigid_value(joint));
+    const Eigen::Isometry3d& X_C_Bc = body.X_anchor_body;
+    const Eigen::Matrix3d R_Bp_Bc = X_Bp_J.linear() * X_C_Bc.linear();
+    const Eigen::Matrix3d R_Bc_C = X_C_Bc.linear().transpose();
+    const btQuaternion rot_parent_to_this = ToBt(Eigen::Quaterniond(R_Bp_Bc.transpose()).normalized());
+    const btVector3 parent_com_to_pivot = ToBt(X_Bp_J.translation());
+    const btVector3 pivot_to_com = ToBt(R_Bc_C * X_C_Bc.translation());
+    const btVector3 axis = ToBt(R_Bc_C * joint.axis.normalized());
+    const int bullet_link = b - 1;
+    const btScalar link_mass = body.mass_kg;
+    const btVector3 inertia = ToBt(body.principal_inertia);
+    if (body.q_index < 0) {
+      multibody_->setupFixed(bullet_link, link_mass, inertia, body.parent_body - 1,
+                             rot_parent_to_this, parent_com_to_pivot, pivot_to_com);
+    } else if (joint.type == JointType::kPrismatic) {
+      multibody_->setupPrismatic(bullet_link, link_mass, inertia, body.parent_body - 1,
+                                 rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                                 /*disableParentCollision=*/false);
+    } else {
+      multibody_->setupRevolute(bullet_link, link_mass, inertia, body.parent_body - 1,
+                                rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
+                                /*disableParentCollision=*/false);
+    }
+    multibody_->getLink(bullet_link).m_linkName = links[static_cast<size_t>(body.anchor_link)].name.c_str();
+    multibody_->getLink(bullet_link).m_jointName = joint.name.c_str();
+  }
+  multibody_->setBaseName(links[0].name.c_str());
+  multibody_->finalizeMultiDof();
+  multibody_->setLinearDamping(0.0);
+  multibody_->setAngularDamping(0.0);
+  multibody_->setMaxCoordinateVelocity(options_.max_coordinate_velocity);
+  multibody_->setHasSelfCollision(options_.self_collision);
+  multibody_->setCanSleep(false);
+
+  btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
+  dynamics->addMultiBody(multibody_.get());
+
+  // Colliders: one compound per body holding the shapes of all its links.
+  for (int b = 0; b < num_bodies; ++b) {
+    Body& body = bodies_[static_cast<size_t>(b)];
+    std::vector<std::pair<btCollisionShape*, btTransform>> children;
+    for (int l = 0; l < num_links; ++l) {
+      if (link_body_[static_cast<size_t>(l)] != b) continue;
+      const Link& link = links[static_cast<size_t>(l)];
+      const std::vector<Geometry>& geometries =
+          options_.collision_geometry == CollisionGeometrySource::kVisual ? link.visuals
+                                                                          : link.collisions;
+      for (const Geometry& geometry : geometries) {
+        bool is_mesh = false;
+        shapes_.push_back(MakeShape(geometry, link, options_, &is_mesh));
+        if (is_mesh) ++num_mesh_shapes_;
+        children.emplace_back(shapes_.back().get(),
+                              ToBt(X_body_link_[static_cast<size_t>(l)] * geometry.X_link_shape));
+        body.shape_links.push_back(l);
+      }
+    }
+    if (children.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/true,
+                                                      static_cast<int>(children.size()));
+    for (const auto& [shape, X_body_shape] : children) compound->addChildShape(X_body_shape, shape);
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody_.get(), b - 1);
+    collider->setCollisionShape(compound.get());
+    shapes_.push_back(std::move(compound));
+    collider->setFriction(options_.friction);
+    collider->setRestitution(options_.restitution);
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    collider->setUserPointer(this);
+    collider->setUserIndex(b);
+    collider->setUserIndex2(kColliderTag);
+    // A bolted base is static for the broadphase: it never collides with the ground.
+    const bool static_base = b == 0 && options_.fixed_base;
+    const int group = static_base ? int(btBroadphaseProxy::StaticFilter)
+                                  : int(btBroadphaseProxy::DefaultFilter);
+    const int mask = static_base
+                         ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
+                         : int(btBroadphaseProxy::AllFilter);
+    body.collider = collider.get();
+    if (b == 0) {
+      multibody_->setBaseCollider(collider.get());
+    } else {
+      multibody_->getLink(b - 1).m_collider = collider.get();
+    }
+    colliders_.push_back(std::move(collider));
+    dynamics->addCollisionObject(colliders_.back().get(), group, mask);
+  }
+
+  // Self-collision filter: nearest ancestor body that has geometry.
+  may_collide_.assign(static_cast<size_t>(num_bodies * num_bodies), 0);
+  if (options_.self_collision) {
+    auto has_geometry = [&](int b) { return !bodies_[static_cast<size_t>(b)].shape_links.empty(); };
+    std::vector<int> geometric_ancestor(static_cast<size_t>(num_bodies), -1);
+    for (int b = 0; b < num_bodies; ++b) {
+      int p = bodies_[static_cast<size_t>(b)].parent_body;
+      while (p >= 0 && !has_geometry(p)) p = bodies_[static_cast<size_t>(p)].parent_body;
+      geometric_ancestor[static_cast<size_t>(b)] = p;
+    }
+    for (int a = 0; a < num_bodies; ++a) {
+      for (int b = 0; b < num_bodies; ++b) {
+        const bool adjacent = geometric_ancestor[static_cast<size_t>(a)] == b ||
+                              geometric_ancestor[static_cast<size_t>(b)] == a;
+        may_collide_[static_cast<size_t>(a * num_bodies + b)] = a != b && !adjacent;
+      }
+    }
+    for (const auto& [la, lb] : excluded_links) {
+      const int a = link_body_[static_cast<size_t>(la)];
+      const int b = link_body_[static_cast<size_t>(lb)];
+      may_collide_[static_cast<size_t>(a * num_bodies + b)] = 0;
+      may_collide_[static_cast<size_t>(b * num_bodies + a)] = 0;
+    }
+  }
+
+  // Joint limits as constraints.
+  body_of_q_.assign(static_cast<size_t>(nq), -1);
+  for (int b = 1; b < num_bodies; ++b) {
+    const Body& body = bodies_[static_cast<size_t>(b)];
+    if (body.q_index < 0) continue;
+    body_of_q_[static_cast<size_t>(body.q_index)] = b;
+    const Joint& joint = joints[static_cast<size_t>(body.joint)];
+    const bool limited = joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic;
+    if (options_.joint_limits && limited && std::isfinite(joint.lower) &&
+        std::isfinite(joint.upper)) {
+      limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
+          multibody_.get(), b - 1, joint.lower, joint.upper));
+      dynamics->addMultiBodyConstraint(limits_.back().get());
+    }
+  }
+
+  effort_limits_ = model_.effort_limits();
+  kp_ = Eigen::VectorXd::Zero(nq);
+  kd_ = Eigen::VectorXd::Zero(nq);
+  q_ref_ = Eigen::VectorXd::Zero(nq);
+  v_ref_ = Eigen::VectorXd::Zero(nq);
+  tau_ff_ = Eigen::VectorXd::Zero(nq);
+  applied_torques_ = Eigen::VectorXd::Zero(nq);
+  saturated_ = Eigen::ArrayX<bool>::Constant(nq, false);
+  saturation_counts_ = Eigen::VectorXi::Zero(nq);
+
+  SetState(Eigen::Isometry3d::Identity(), model_.default_positions());
+}
+
+void SimRobot::SetState(const Eigen::Isometry3d& X_world_root, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd* v, const BaseVelocity* base_velocity) {
+  Require(q.size() == model_.num_positions(), "SetState: q has the wrong size");
+  Require(v == nullptr || v->size() == model_.num_positions(), "SetState: v has the wrong size");
+  const Eigen::Isometry3d X_world_base = X_world_root * bodies_[0].X_anchor_body;
+  multibody_->setBaseWorldTransform(ToBt(X_world_base));
+  for (size_t k = 0; k < body_of_q_.size(); ++k) {
+    const int b = body_of_q_[k];
+    if (b < 0) continue;
+    const auto index = static_cast<Eigen::Index>(k);
+    multibody_->setJointPos(b - 1, q[index]);
+    multibody_->setJointVel(b - 1, v != nullptr ? (*v)[index] : 0.0);
+  }
+  if (base_velocity != nullptr && !options_.fixed_base) {
+    const Eigen::Vector3d r_root_com = X_world_base.translation() - X_world_root.translation();
+    multibody_->setBaseVel(
+        ToBt(base_velocity->v_world_root + base_velocity->w_world_root.cross(r_root_com)));
+    multibody_->setBaseOmega(ToBt(base_velocity->w_world_root));
+  } else {
+    multibody_->setBaseVel(btVector3(0, 0, 0));
+    multibody_->setBaseOmega(btVector3(0, 0, 0));
+  }
+  multibody_->clearForcesAndTorques();
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+}
+
+void SimRobot::BodyPosesWorld(std::vector<Eigen::Isometry3d>* X_world_body) const {
+  // Bullet's forwardKinematics, from its cached joint transforms, without writing into the
+  // multibody: rotations are world→local and must be inverted.
+  const int num_bodies = static_cast<int>(bodies_.size());
+  X_world_body->resize(static_cast<size_t>(num_bodies));
+  std::vector<btQuaternion> world_to_local(static_cast<size_t>(num_bodies));
+  std::vector<btVector3> origin(static_cast<size_t>(num_bodies));
+  world_to_local[0] = multibody_->getWorldToBaseRot();
+  origin[0] = multibody_->getBasePos();
+  for (int i = 0; i + 1 < num_bodies; ++i) {
+    const auto parent = static_cast<size_t>(multibody_->getParent(i) + 1);
+    const auto self = static_cast<size_t>(i + 1);
+    world_to_local[self] = multibody_->getParentToLocalRot(i) * world_to_local[parent];
+    origin[self] = origin[parent] + quatRotate(world_to_local[self].inverse(),
+                                               multibody_->getRVector(i));
+  }
+  for (size_t b = 0; b < static_cast<size_t>(num_bodies); ++b) {
+    Eigen::Isometry3d& X = (*X_world_body)[b];
+    X.setIdentity();
+    X.linear() = ToEigen(world_to_local[b]).normalized().conjugate().toRotationMatrix();
+    X.translation() = ToEigen(origin[b]);
+  }
+}
+
+void SimRobot::LinkPoses(std::vector<Eigen::Isometry3d>* X_world_link) const {
+  std::vector<Eigen::Isometry3d> X_world_body;
+  BodyPosesWorld(&X_world_body);
+  X_world_link->resize(X_body_link_.size());
+  for (size_t l = 0; l < X_body_link_.size(); ++l) {
+    (*X_world_link)[l] = X_world_body[static_cast<size_t>(link_body_[l])] * X_body_link_[l];
+  }
+}
+
+std::vector<Eigen::Isometry3d> SimRobot::LinkPoses() const {
+  std::vector<Eigen::Isometry3d> poses;
+  LinkPoses(&poses);
+  return poses;
+}
+
+Eigen::VectorXd SimRobot::JointPositions() const {
+  Eigen::VectorXd q = locked_q_;
+  for (size_t k = 0; k < body_of_q_.size(); ++k) {
+    const int b = body_of_q_[k];
+    if (b >= 0) q[static_cast<Eigen::Index>(k)] = multibody_->getJointPos(b - 1);
+  }
+  return q;
+}
+
+Eigen::VectorXd SimRobot::JointVelocities() const {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model_.num_positions());
+  for (size_t k = 0; k < body_of_q_.size(); ++k) {
+    const int b = body_of_q_[k];
+    if (b >= 0) v[static_cast<Eigen::Index>(k)] = multibody_->getJointVel(b - 1);
+  }
+  return v;
+}
+
+Eigen::Isometry3d SimRobot::BasePose() const {
+  Eigen::Isometry3d X_world_base = Eigen::Isometry3d::Identity();
+  X_world_base.linear() =
+      ToEigen(multibody_->getWorldToBaseRot()).normalized().conjugate().toRotationMatrix();
+  X_world_base.translation() = ToEigen(multibody_->getBasePos());
+  return X_world_base * X_body_link_[0];
+}
+
+BaseVelocity SimRobot::BaseVelocityWorld() const {
+  BaseVelocity velocity;
+  if (options_.fixed_base) return velocity;
+  const Eigen::Vector3d w = ToEigen(multibody_->getBaseOmega());
+  const Eigen::Vector3d r_com_root =
+      BasePose().translation() - ToEigen(multibody_->getBasePos());
+  velocity.w_world_root = w;
+  velocity.v_world_root = ToEigen(multibody_->getBaseVel()) + w.cross(r_com_root);
+  return velocity;
+}
+
+Eigen::Vector3d SimRobot::CenterOfMassWorld() const {
+  std::vector<Eigen::Isometry3d> X_world_body;
+  BodyPosesWorld(&X_world_body);
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    weighted += bodies_[b].mass_kg * X_world_body[b].translation();
+    total += bodies_[b].mass_kg;
+  }
+  return total > 0.0 ? Eigen::Vector3d(weighted / total) : BasePose().translation();
+}
+
+void SimRobot::SetPdGains(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd) {
+  Require(kp.size() == model_.num_positions() && kd.size() == model_.num_positions(),
+          "SetPdGains: kp and kd need one entry per coordinate of q");
+  kp_ = kp;
+  kd_ = kd;
+}
+
+void SimRobot::SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& v_ref,
+                            const Eigen::VectorXd* tau_ff) {
+  const Eigen::Index nq = model_.num_positions();
+  Require(q_ref.size() == nq && v_ref.size() == nq, "SetPdTargets: q_ref and v_ref have the wrong size");
+  Require(tau_ff == nullptr || tau_ff->size() == nq, "SetPdTargets: tau_ff has the wrong size");
+  q_ref_ = q_ref;
+  v_ref_ = v_ref;
+  if (tau_ff != nullptr) {
+    tau_ff_ = *tau_ff;
+  } else {
+    tau_ff_.setZero();
+  }
+  pd_enabled_ = true;
+}
+
+void SimRobot::DisablePd() { pd_enabled_ = false; }
+
+void SimRobot::ApplyPd() {
+  applied_torques_.setZero();
+  saturated_.setConstant(false);
+  if (!pd_enabled_) return;
+  for (size_t k = 0; k < body_of_q_.size(); ++k) {
+    const int b = body_of_q_[k];
+    if (b < 0) continue;
+    const auto i = static_cast<Eigen::Index>(k);
+    const double q = multibody_->getJointPos(b - 1);
+    const double v = multibody_->getJointVel(b - 1);
+    double tau = kp_[i] * (q_ref_[i] - q) + kd_[i] * (v_ref_[i] - v) + tau_ff_[i];
+    const double limit = effort_limits_[i];
+    if (limit > 0.0 && std::abs(tau) > limit) {
+      tau = std::copysign(limit, tau);
+      saturated_[i] = true;
+      ++saturation_counts_[i];
+    }
+    applied_torques_[i] = tau;
+    multibody_->addJointTorque(b - 1, tau);
+  }
+}
+
+void SimRobot::AfterStep() {}
+
+bool SimRobot::StateIsFinite() const {
+  if (!ToEigen(multibody_->getBasePos()).allFinite()) return false;
+  const btQuaternion& r = multibody_->getWorldToBaseRot();
+  if (!std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.z()) ||
+      !std::isfinite(r.w())) {
+    return false;
+  }
+  const int num_dofs = multibody_->getNumDofs();
+  const btScalar* velocities = multibody_->getVelocityVector();
+  for (int i = 0; i < 6 + num_dofs; ++i) {
+    if (!std::isfinite(velocities[i])) return false;
+  }
+  for (int i = 0; i < multibody_->getNumLinks(); ++i) {
+    if (multibody_->getLink(i).m_dofCount > 0 && !std::isfinite(multibody_->getJointPos(i))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+int SimRobot::num_collision_shapes() const {
+  int count = 0;
+  for (const Body& body : bodies_) count += static_cast<int>(body.shape_links.size());
+  return count;
+}
+
+bool SimRobot::BodiesMayCollide(int body_a, int body_b) const {
+  const int n = static_cast<int>(bodies_.size());
+  if (body_a < 0 || body_b < 0 || body_a >= n || body_b >= n) return false;
+  return may_collide_[static_cast<size_t>(body_a * n + body_b)] != 0;
+}
+
+int SimRobot::LinkOfShape(int body, int shape_index) const {
+  const std::vector<int>& shape_links = bodies_.at(static_cast<size_t>(body)).shape_links;
+  if (shape_index >= 0 && shape_index < static_cast<int>(shape_links.size())) {
+    return shape_links[static_cast<size_t>(shape_index)];
+  }
+  // Single-shape bodies and shapes Bullet did not index: the anchor link owns them.
+  return shape_links.empty() ? bodies_[static_cast<size_t>(body)].anchor_link : shape_links[0];
+}
+
+namespace {
+
+// One manifold point seen from this robot: A is ours.
+struct PointView {
+  int link_a = -1;
+  int link_b = kEnvironment;
+  double distance_m = 0.0;
+  Eigen::Vector3d p_world_a, p_world_b, normal_world;
+  double impulse = 0.0;
+};
+
+}  // namespace
+
+std::vector<Contact> SimRobot::QueryContacts(double max_distance_m) {
+  world_->DetectCollisions();
+  std::map<std::pair<int, int>, Contact> by_pair;
+  btDispatcher* dispatcher = world_->bullet_world()->getDispatcher();
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* object0 = manifold->getBody0();
+    const btCollisionObject* object1 = manifold->getBody1();
+    const bool ours0 = object0->getUserIndex2() == kColliderTag && object0->getUserPointer() == this;
+    const bool ours1 = object1->getUserIndex2() == kColliderTag && object1->getUserPointer() == this;
+    if (!ours0 && !ours1) continue;
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      if (!(point.getDistance() < max_distance_m)) continue;
+      PointView view;
+      view.distance_m = point.getDistance();
+      const int link0 = ours0 ? LinkOfShape(object0->getUserIndex(), point.m_index0) : kEnvironment;
+      const int link1 = ours1 ? LinkOfShape(object1->getUserIndex(), point.m_index1) : kEnvironment;
+      // Make A ours and, for self pairs, the lower link index.
+      const bool swap = !ours0 || (ours1 && link1 < link0);
+      view.link_a = swap ? link1 : link0;
+      view.link_b = swap ? link0 : link1;
+      view.p_world_a = ToEigen(swap ? point.getPositionWorldOnB() : point.getPositionWorldOnA());
+      view.p_world_b = ToEigen(swap ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+      view.normal_world = ToEigen(point.m_normalWorldOnB) * (swap ? -1.0 : 1.0);
+      auto [it, inserted] = by_pair.try_emplace({view.link_a, view.link_b});
+      Contact& contact = it->second;
+      if (inserted || view.distance_m < contact.distance_m) {
+        const int count = inserted ? 0 : contact.num_points;
+        contact.link_a = view.link_a;
+        contact.link_b = view.link_b;
+        contact.distance_m = view.distance_m;
+        contact.p_world_a = view.p_world_a;
+        contact.p_world_b = view.p_world_b;
+        contact.normal_world = view.normal_world;
+        contact.num_points = count;
+      }
+      ++contact.num_points;
+    }
+  }
+  std::vector<Contact> contacts;
+  contacts.reserve(by_pair.size());
+  for (auto& [key, contact] : by_pair) contacts.push_back(contact);
+  return contacts;
+}
+
+std::vector<Contact> SimRobot::GroundContacts(double max_distance_m) const {
+  std::vector<Contact> contacts;
+  const btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
+  const btDispatcher* dispatcher = dynamics->getDispatcher();
+  const double dt = world_->dt_s();
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold =
+        const_cast<btDispatcher*>(dispatcher)->getManifoldByIndexInternal(m);
+    const btCollisionObject* object0 = manifold->getBody0();
+    const btCollisionObject* object1 = manifold->getBody1();
+    const bool robot0 = object0->getUserIndex2() == kColliderTag;
+    const bool robot1 = object1->getUserIndex2() == kColliderTag;
+    const bool ours0 = robot0 && object0->getUserPointer() == this;
+    const bool ours1 = robot1 && object1->getUserPointer() == this;
+    // Only pairs of one of our links with something that is no robot.
+    const bool ground_pair = (ours0 && !robot1) || (ours1 && !robot0);
+    if (!ground_pair) continue;
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      const double force = point.getAppliedImpulse() / dt;
+      if (!(point.getDistance() < max_distance_m) && !(force > 0.0)) continue;
+      Contact contact;
+      contact.link_a = ours0 ? LinkOfShape(object0->getUserIndex(), point.m_index0)
+                             : LinkOfShape(object1->getUserIndex(), point.m_index1);
+      contact.link_b = kEnvironment;
+      contact.distance_m = point.getDistance();
+      contact.p_world_a = ToEigen(ours0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+      contact.p_world_b = ToEigen(ours0 ? point.getPositionWorldOnB() : point.getPositionWorldOnA());
+      contact.normal_world = ToEigen(point.m_normalWorldOnB) * (ours0 ? 1.0 : -1.0);
+      contact.normal_force_n = force;
+      contact.num_points = 1;
+      contacts.push_back(contact);
+    }
+  }
+  std::stable_sort(contacts.begin(), contacts.end(),
+                   [](const Contact& a, const Contact& b) { return a.link_a < b.link_a; });
+  return contacts;
+}
+
+}  // namespace rehearse::sim

@@ -1,0 +1,275 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/robot/robot_model.h"
+#include "sim/world.h"
+
+class btCollisionShape;
+class btMultiBody;
+class btMultiBodyJointLimitConstraint;
+class btMultiBodyLinkCollider;
+
+namespace rehearse::sim {
+
+/// Which URDF geometry becomes the robot's colliders.
+enum class CollisionGeometrySource {
+  /// The `<collision>` elements (the normal case).
+  kCollision,
+  /// The `<visual>` elements (meshes become convex hulls), for models whose collision geometry
+  /// is missing or too coarse.
+  kVisual,
+};
+
+/// How AddRobot turns a RobotModel into a Bullet multibody.
+struct RobotBuildOptions {
+  /// Bolt the root link to the world (true) or give the robot a free-floating base.
+  bool fixed_base = false;
+  /// Fixed joints (and locked joints) merge their child link into the parent body: masses,
+  /// inertias and colliders combined into one Bullet body (fewer bodies, faster). When false
+  /// every model link is its own Bullet link joined by a Bullet fixed joint.
+  bool merge_fixed_links = true;
+  /// Joints (by name) simulated as fixed at the given position (rad or m), e.g. the fingers in
+  /// fast physics replay. They keep their coordinate in q and report the lock value.
+  std::map<std::string, double> locked_joints;
+  /// Where colliders come from.
+  CollisionGeometrySource collision_geometry = CollisionGeometrySource::kCollision;
+  /// Collisions between links of this robot. A pair of bodies is skipped when one is the
+  /// nearest ancestor *that has collision geometry* of the other (so adjacent links and links
+  /// joined through geometry-less dummy links never produce permanent contacts), and when it
+  /// is listed in excluded_collision_pairs.
+  bool self_collision = true;
+  /// Further link pairs (by link name) that never collide with each other.
+  std::vector<std::pair<std::string, std::string>> excluded_collision_pairs;
+  /// Collisions with the ground plane (and any other non-robot object).
+  bool ground_collision = true;
+  /// Position limits of revolute and prismatic joints as btMultiBodyJointLimitConstraint
+  /// (continuous and locked joints have none).
+  bool joint_limits = true;
+  /// Friction coefficient of every link (multiplied by the ground's, see WorldOptions).
+  double friction = 1.0;
+  /// Restitution of every link.
+  double restitution = 0.0;
+  /// Collision margin of mesh convex hulls (m). Bullet inflates hulls outwards by it, so reported
+  /// distances to hulls are this much smaller than the geometric distance.
+  double mesh_margin_m = 0.001;
+  /// Meshes whose exact hull has more vertices than this are simplified (see
+  /// CachedConvexHullVertices).
+  int max_hull_vertices = 100;
+  /// Bullet clamps every generalized velocity (joint rad/s or m/s, base m/s and rad/s) to this
+  /// after each constraint impulse; Bullet's default of 100 is too low for a falling robot.
+  double max_coordinate_velocity = 1000.0;
+};
+
+/// Linear and angular velocity of the root link frame, both in the world frame.
+struct BaseVelocity {
+  /// Velocity of the root link frame origin (m/s).
+  Eigen::Vector3d v_world_root = Eigen::Vector3d::Zero();
+  /// Angular velocity of the root link (rad/s).
+  Eigen::Vector3d w_world_root = Eigen::Vector3d::Zero();
+};
+
+/// A contact between a link of this robot (A) and another link of it or the environment (B).
+struct Contact {
+  /// Model link index of A (index into RobotModel::links()).
+  int link_a = -1;
+  /// Model link index of B, or kEnvironment (-1) for the ground or any non-robot object.
+  int link_b = -1;
+  /// Signed distance (m) between the colliders: negative is penetration. For a query this is
+  /// the minimum over the pair's points.
+  double distance_m = 0.0;
+  /// Witness points on A and on B in the world frame (m), those of the minimum distance.
+  Eigen::Vector3d p_world_a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_world_b = Eigen::Vector3d::Zero();
+  /// Contact normal in the world frame, pointing from B towards A (unit).
+  Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();
+  /// Normal force (N) from the last Step() (applied impulse / dt); 0 for kinematic queries.
+  double normal_force_n = 0.0;
+  /// How many contact points the pair has under the distance threshold (1 for single points).
+  int num_points = 1;
+};
+
+/// link_b of a contact with the ground or another non-robot object.
+inline constexpr int kEnvironment = -1;
+
+/// A robot in a World: a btMultiBody built from a RobotModel (see AddRobot). Owned by the World.
+///
+/// Frames: Bullet wants each body's frame at its centre of mass with axes along the principal
+/// axes of inertia; URDF link frames are neither. SimRobot keeps the pose of every model link in
+/// its Bullet body, and everything it reports (LinkPoses, BasePose, BaseVelocity, contacts) is
+/// in URDF link frames, never Bullet's COM frames.
+///
+/// Coordinates: q and v are in the model's q order (RobotModel::num_positions()), joint angles
+/// and velocities equal to Bullet's (revolute: rad about the URDF axis; prismatic: m along it).
+///
+/// Vectors of the wrong size are programming errors: the methods abort with a message.
+class SimRobot {
+ public:
+  ~SimRobot();
+  SimRobot(const SimRobot&) = delete;
+  SimRobot& operator=(const SimRobot&) = delete;
+
+  /// The model this robot was built from (a copy owned by the robot).
+  const core::RobotModel& model() const { return model_; }
+  const RobotBuildOptions& options() const { return options_; }
+  World& world() { return *world_; }
+
+  /// Sets the pose of the root link frame in the world, the joint positions q (model order;
+  /// coordinates of locked joints are ignored and keep their lock value), the joint velocities
+  /// (`v`, same order; zero when nullptr) and the base velocity (zero when nullptr), and moves
+  /// every collider to match, so that QueryContacts can run without stepping (kinematic
+  /// replay). With a fixed base the base pose is where the base is bolted from now on.
+  void SetState(const Eigen::Isometry3d& X_world_root, const Eigen::VectorXd& q,
+                const Eigen::VectorXd* v = nullptr, const BaseVelocity* base_velocity = nullptr);
+
+  /// World pose of every model link's URDF frame, (*X_world_link)[i] for model().links()[i],
+  /// including links merged into a parent body and links behind locked joints. Resized as
+  /// needed. Computed from Bullet's current state.
+  void LinkPoses(std::vector<Eigen::Isometry3d>* X_world_link) const;
+  /// Convenience form of LinkPoses.
+  std::vector<Eigen::Isometry3d> LinkPoses() const;
+
+  /// Joint positions (rad or m) in model q order; locked joints report their lock value.
+  Eigen::VectorXd JointPositions() const;
+  /// Joint velocities (rad/s or m/s) in model q order; 0 for locked joints.
+  Eigen::VectorXd JointVelocities() const;
+  /// Pose of the root link frame in the world.
+  Eigen::Isometry3d BasePose() const;
+  /// Velocity of the root link frame in the world (zero for a fixed base).
+  BaseVelocity BaseVelocityWorld() const;
+  /// Centre of mass of the whole robot in the world (m).
+  Eigen::Vector3d CenterOfMassWorld() const;
+
+  /// PD gains per coordinate of q: kp in N·m/rad (revolute) or N/m (prismatic), kd in
+  /// N·m·s/rad or N·s/m. Gains of locked joints are ignored. Both default to zero.
+  void SetPdGains(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd);
+  /// Targets for PD tracking (model q order) and an optional feed-forward torque. From the next
+  /// Step() on, before every step, τ = kp (q_ref − q) + kd (v_ref − v) + τ_ff is computed from
+  /// the current state, clamped to ±effort_limit of the joint and applied with addJointTorque.
+  void SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& v_ref,
+                    const Eigen::VectorXd* tau_ff = nullptr);
+  /// Stops PD control: no joint torques from the next step on (the joints go limp).
+  void DisablePd();
+  /// Whether PD control is active.
+  bool pd_enabled() const { return pd_enabled_; }
+  /// Torque (N·m) or force (N) applied at each coordinate in the last step, after clamping; 0
+  /// for locked joints and when PD is disabled.
+  const Eigen::VectorXd& applied_torques() const { return applied_torques_; }
+  /// Which coordinates were clamped at their effort limit in the last step.
+  const Eigen::ArrayX<bool>& saturated() const { return saturated_; }
+  /// Number of steps each coordinate has been clamped since construction or the last
+  /// ResetSaturationCounts().
+  const Eigen::VectorXi& saturation_counts() const { return saturation_counts_; }
+  void ResetSaturationCounts() { saturation_counts_.setZero(); }
+
+  /// Contacts of this robot at the current poses without stepping: runs
+  /// World::DetectCollisions() (which clears cached contact points first) and returns one entry
+  /// per touching pair (self pairs once, with link_a < link_b; environment pairs with link_b =
+  /// kEnvironment), keeping only points with distance < max_distance_m, sorted by (link_a,
+  /// link_b). Bullet only reports points closer than its contact breaking threshold (about
+  /// 0.02 m), so max_distance_m above that finds nothing more.
+  std::vector<Contact> QueryContacts(double max_distance_m = 0.0);
+
+  /// Contact points of this robot with the ground (and other non-robot objects) from the last
+  /// Step(), one entry per point, with its normal force, keeping points with distance <
+  /// max_distance_m or a positive normal force. Positions are those at the start of that step.
+  /// For support polygons and "which link touches the floor".
+  std::vector<Contact> GroundContacts(double max_distance_m = 1e-3) const;
+
+  /// Number of Bullet bodies (base + links) and of collision shapes, after merging.
+  int num_bodies() const { return static_cast<int>(bodies_.size()); }
+  int num_collision_shapes() const;
+  /// Number of colliders that are convex hulls of meshes.
+  int num_mesh_shapes() const { return num_mesh_shapes_; }
+  /// Bullet body holding model link `link` (0 = base), for tests and debugging.
+  int body_of_link(int link) const { return link_body_.at(static_cast<size_t>(link)); }
+  /// Whether Bullet bodies a and b may collide under the self-collision filter.
+  bool BodiesMayCollide(int body_a, int body_b) const;
+
+  /// Every collider of a SimRobot has this user index 2, the robot as user pointer and its
+  /// body index as user index.
+  static constexpr int kColliderTag = 0x5e7;
+
+  /// The Bullet multibody (owned by this robot), for code inside sim/.
+  btMultiBody* bullet_multibody() { return multibody_.get(); }
+  const btMultiBody* bullet_multibody() const { return multibody_.get(); }
+
+ private:
+  friend class World;
+  friend SimRobot& AddRobot(World& world, const core::RobotModel& model,
+                            const RobotBuildOptions& options);
+
+  // One Bullet body: a model link (the anchor) and the links merged into it.
+  struct Body {
+    int anchor_link = -1;
+    int parent_body = -1;
+    // Model joint between the parent body and the anchor; -1 for the base.
+    int joint = -1;
+    // Coordinate of q driven by this body's Bullet joint; -1 for base, fixed and locked.
+    int q_index = -1;
+    // Pose of the Bullet body (COM, principal axes) frame in the anchor link frame.
+    Eigen::Isometry3d X_anchor_body = Eigen::Isometry3d::Identity();
+    double mass_kg = 0.0;
+    Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
+    // Model link of each child shape of the collider's compound, in order.
+    std::vector<int> shape_links;
+    btMultiBodyLinkCollider* collider = nullptr;
+  };
+
+  SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options);
+  void Build();
+  void ApplyPd();
+  void AfterStep();
+  bool StateIsFinite() const;
+  // Model link of child shape `shape_index` of body `body` (-1 when unknown).
+  int LinkOfShape(int body, int shape_index) const;
+  void BodyPosesWorld(std::vector<Eigen::Isometry3d>* X_world_body) const;
+
+  World* world_;
+  core::RobotModel model_;
+  RobotBuildOptions options_;
+  std::vector<Body> bodies_;
+  std::vector<int> link_body_;
+  // Pose of each model link frame in its Bullet body frame.
+  std::vector<Eigen::Isometry3d> X_body_link_;
+  // Lock value per coordinate of q (NaN when not locked).
+  Eigen::VectorXd locked_q_;
+  // Body driven by each coordinate of q (-1 when locked).
+  std::vector<int> body_of_q_;
+  std::vector<char> may_collide_;  // num_bodies² flags
+  int num_mesh_shapes_ = 0;
+
+  std::unique_ptr<btMultiBody> multibody_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
+
+  bool pd_enabled_ = false;
+  Eigen::VectorXd kp_, kd_, q_ref_, v_ref_, tau_ff_, effort_limits_;
+  Eigen::VectorXd applied_torques_;
+  Eigen::ArrayX<bool> saturated_;
+  Eigen::VectorXi saturation_counts_;
+};
+
+/// Builds a Bullet multibody for `model` in `world` and returns it (owned by the world, valid
+/// for the world's lifetime), at the model's default configuration with the root at the world
+/// origin (use SetState to place it).
+///
+/// Joints: revolute, continuous and prismatic become Bullet joints of the same kind; fixed
+/// joints are merged or kept (merge_fixed_links); locked joints become fixed at their lock
+/// value. Masses and inertias of merged links are combined about the common centre of mass and
+/// diagonalised; Bullet's damping is set to 0. Meshes become convex hulls (mesh_shapes.h).
+///
+/// Throws std::invalid_argument when a locked joint or an excluded pair names an unknown joint
+/// or link, or a locked joint is fixed; std::runtime_error when a mesh cannot be read (message
+/// names the file).
+SimRobot& AddRobot(World& world, const core::RobotModel& model,
+                   const RobotBuildOptions& options = {});
+
+}  // namespace rehearse::sim
