@@ -44,13 +44,13 @@ int RunInfo(const InfoArgs& args) {
               "effort", "parent -> child");
   for (const core::Joint& joint : model.joints()) {
     const bool moving = joint.type != core::JointType::kFixed;
-    std::printf("%-34s %-10s %9s %9s %8s%s %8s%s  %s -> %s\n", joint.name.c_str(),
-                std::string(core::JointTypeName(joint.type)).c_str(),
-                moving ? Limit(joint.lower).c_str() : "-", moving ? Limit(joint.upper).c_str() : "-",
-                moving ? Limit(joint.velocity_limit).c_str() : "-",
-                joint.velocity_defaulted ? "*" : " ",
-                moving ? Limit(joint.effort_limit).c_str() : "-", joint.effort_defaulted ? "*" : " ",
-                model.link(joint.parent_link).name.c_str(), model.link(joint.child_link).name.c_str());
+    std::printf(
+        "%-34s %-10s %9s %9s %8s%s %8s%s  %s -> %s\n", joint.name.c_str(),
+        std::string(core::JointTypeName(joint.type)).c_str(),
+        moving ? Limit(joint.lower).c_str() : "-", moving ? Limit(joint.upper).c_str() : "-",
+        moving ? Limit(joint.velocity_limit).c_str() : "-", joint.velocity_defaulted ? "*" : " ",
+        moving ? Limit(joint.effort_limit).c_str() : "-", joint.effort_defaulted ? "*" : " ",
+        model.link(joint.parent_link).name.c_str(), model.link(joint.child_link).name.c_str());
   }
   std::printf("(rad, rad/s, N*m; m, m/s, N for prismatic joints; * = defaulted)\n");
   if (!model.markers().empty()) {
@@ -75,9 +75,8 @@ void AddInfoCommand(CLI::App& app) {
       ->default_str(DefaultRobotPath());
   args->urdf = DefaultRobotPath();
   args->robot.Add(command);
-  command->callback([args] {
-    SetSelected([args] { return ReportErrors([args] { return RunInfo(*args); }); });
-  });
+  command->callback(
+      [args] { SetSelected([args] { return ReportErrors([args] { return RunInfo(*args); }); }); });
 }
 
 }  // namespace rehearse::apps

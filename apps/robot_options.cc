@@ -24,7 +24,8 @@ void RobotFlags::Add(CLI::App* command) {
 
 core::LoadedRobot RobotFlags::Load(const std::string& urdf_path) const {
   core::UrdfLoadOptions options;
-  for (const std::string& mapping : packages) options.packages.insert(core::ParsePackageMapping(mapping));
+  for (const std::string& mapping : packages)
+    options.packages.insert(core::ParsePackageMapping(mapping));
   return core::LoadRobotModel(urdf_path, options);
 }
 

@@ -1,6 +1,186 @@
-// `rehearse validate`: the batch safety gate (wired once the physics checks exist).
+// `rehearse validate`: runs the safety gate over a batch of motion files.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
 #include "apps/commands.h"
+#include "apps/robot_options.h"
+#include "core/common/atomic_file.h"
+#include "core/safety/batch.h"
+#include "core/safety/joint_checks.h"
+#include "core/safety/safety_config.h"
+#include "sim/checks.h"
 
 namespace rehearse::apps {
-void AddValidateCommand(CLI::App& /*app*/) {}
+namespace {
+
+struct ValidateArgs {
+  std::vector<std::string> inputs;
+  std::string robot = DefaultRobotPath();
+  RobotFlags robot_flags;
+  int jobs = 0;
+  std::string report;
+  std::vector<std::string> checks;
+  std::string config;
+  bool ignore_unknown_joints = false;
+  bool require_all_joints = false;
+  bool print_config = false;
+  bool list_checks = false;
+  bool no_progress = false;
+};
+
+std::string DefaultExamplesDir() { return std::string(REHEARSE_ASSET_DIR) + "/motions/examples"; }
+
+std::string Shorten(const std::string& text, size_t width) {
+  if (text.size() <= width) return text;
+  return "..." + text.substr(text.size() - (width - 3));
+}
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", v);
+  return buffer;
+}
+
+// One line per motion: what failed first, when, and on what.
+std::string FirstProblem(const core::MotionReport& m) {
+  if (m.status == core::MotionReport::Status::kError) return m.error;
+  const core::Violation* v = m.verdict.first_violation();
+  if (v == nullptr) return "";
+  int failed_checks = 0;
+  for (const core::CheckOutcome& c : m.verdict.checks) failed_checks += c.passed ? 0 : 1;
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), "%s at %.2f s: %s%s%s %s %s (limit %s)%s", v->check.c_str(),
+                v->time_s, v->subject.c_str(), v->what.empty() ? "" : " ", v->what.c_str(),
+                Number(v->value).c_str(), v->unit.c_str(), Number(v->limit).c_str(),
+                failed_checks > 1
+                    ? (" +" + std::to_string(failed_checks - 1) + " more check(s)").c_str()
+                    : "");
+  return buffer;
+}
+
+void DrawProgress(int done, int total, const std::string& last) {
+  constexpr int kWidth = 30;
+  const int filled = total > 0 ? done * kWidth / total : kWidth;
+  std::fprintf(stderr, "\r[%s%s] %d/%d %-40s",
+               std::string(static_cast<size_t>(filled), '#').c_str(),
+               std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), done, total,
+               Shorten(std::filesystem::path(last).filename().string(), 40).c_str());
+  if (done == total) std::fprintf(stderr, "\r%*s\r", kWidth + 60, "");
+  std::fflush(stderr);
+}
+
+int RunValidate(const ValidateArgs& args) {
+  core::SafetyConfig config;
+  if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
+  if (args.print_config) {
+    std::cout << core::SafetyConfigToYaml(config);
+    return 0;
+  }
+  if (args.list_checks) {
+    for (const std::string& name : sim::AllCheckNames()) std::cout << name << "\n";
+    return 0;
+  }
+  const core::LoadedRobot loaded = args.robot_flags.Load(args.robot);
+  const core::RobotModel& model = *loaded.model;
+  const std::string config_name = args.config.empty() ? "safety config" : args.config;
+  core::ValidateJointOverrides(config.joint_velocity.overrides, model,
+                               config_name + ": joint_velocity.overrides");
+  core::ValidateJointOverrides(config.joint_acceleration.overrides, model,
+                               config_name + ": joint_acceleration.overrides");
+  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), args.checks));
+
+  const std::vector<std::string> inputs =
+      args.inputs.empty() ? std::vector<std::string>{DefaultExamplesDir()} : args.inputs;
+  const std::vector<std::string> files = core::CollectMotionFiles(inputs);
+  if (files.empty()) {
+    std::cerr << "rehearse validate: no .csv or .json motion files in the given paths\n";
+    return 2;
+  }
+  const int jobs = args.jobs > 0
+                       ? args.jobs
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  core::BindOptions bind;
+  bind.ignore_unknown_joints = args.ignore_unknown_joints;
+  bind.require_all_joints = args.require_all_joints;
+
+  std::printf("robot %s (%d DoF), %zu motion(s), %d job(s), checks: ", model.name().c_str(),
+              model.num_positions(), files.size(), jobs);
+  const std::vector<std::string> names = gate.check_names();
+  for (size_t i = 0; i < names.size(); ++i) std::printf("%s%s", i ? ", " : "", names[i].c_str());
+  std::printf("\n");
+  std::fflush(stdout);
+  if (!loaded.report.defaulted.empty()) {
+    std::printf("note: the URDF leaves %zu limit(s) unset; defaults applied (see rehearse info)\n",
+                loaded.report.defaulted.size());
+  }
+
+  const bool show_progress = !args.no_progress && ::isatty(STDERR_FILENO) != 0;
+  core::BatchProgress progress;
+  if (show_progress) {
+    progress = [](int done, int total, const core::MotionReport& m) {
+      DrawProgress(done, total, m.path);
+    };
+  }
+  const core::BatchReport report = core::RunBatch(files, model, gate, bind, jobs, progress);
+
+  std::printf("\n%-40s %-7s %8s  %s\n", "motion", "verdict", "gate s", "first violation");
+  for (const core::MotionReport& m : report.motions) {
+    std::printf("%-40s %-7s %8.3f  %s\n", Shorten(m.path, 40).c_str(),
+                std::string(core::StatusName(m.status)).c_str(), m.verdict.seconds,
+                FirstProblem(m).c_str());
+  }
+  std::printf("\n%d passed, %d failed, %d could not be checked (%.2f s)\n",
+              report.count(core::MotionReport::Status::kPass),
+              report.count(core::MotionReport::Status::kFail),
+              report.count(core::MotionReport::Status::kError), report.seconds);
+  if (!args.report.empty()) {
+    core::WriteFileAtomically(args.report, core::BatchReportToJson(report));
+    std::printf("report written to %s\n", args.report.c_str());
+  }
+  return report.exit_code();
+}
+
+}  // namespace
+
+void AddValidateCommand(CLI::App& app) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* command = app.add_subcommand(
+      "validate",
+      "Check motions against the safety gate (joint limits, speed, acceleration, ground, balance, "
+      "self-collision, physics replay). Exit code 0: all pass; 1: some motion failed a check; "
+      "2: bad input or usage.");
+  command->add_option("FILES_OR_DIRS", args->inputs,
+                      "Motion files (.csv, .json) or folders of them (default: the bundled "
+                      "examples in assets/motions/examples)");
+  command->add_option("--robot", args->robot, "Robot URDF")->default_str(args->robot);
+  args->robot_flags.Add(command);
+  command->add_option("--jobs,-j", args->jobs, "Motions checked in parallel (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--report", args->report, "Write a JSON report here (atomically)");
+  command->add_option("--checks", args->checks, "Only these checks (comma-separated)")
+      ->delimiter(',');
+  command->add_option("--config", args->config,
+                      "Safety parameters YAML overriding the defaults (see --print-config)");
+  command->add_flag("--ignore-unknown-joints", args->ignore_unknown_joints,
+                    "Drop motion columns naming joints the robot does not have");
+  command->add_flag("--require-all-joints", args->require_all_joints,
+                    "Refuse motions that leave a joint out (default: it holds its default)");
+  command->add_flag("--print-config", args->print_config,
+                    "Print the safety parameters in effect as YAML and exit");
+  command->add_flag("--list-checks", args->list_checks, "Print the check names and exit");
+  command->add_flag("--no-progress", args->no_progress, "Never draw the progress bar");
+  command->callback([args] {
+    SetSelected([args] { return ReportErrors([args] { return RunValidate(*args); }); });
+  });
+}
+
 }  // namespace rehearse::apps

@@ -46,8 +46,7 @@ void AppendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_f
 std::vector<Eigen::Vector3d> ComputeHull(const std::string& path, int max_vertices) {
   const TriangleMesh mesh = LoadTriangleMesh(path);
   btConvexHullComputer exact;
-  exact.compute(mesh.vertices.data()->data(), /*doubleCoords=*/true,
-                static_cast<int>(sizeof(Eigen::Vector3d)), static_cast<int>(mesh.vertices.size()),
+  exact.compute(mesh.vertices.data()->data(), static_cast<int>(sizeof(Eigen::Vector3d)), static_cast<int>(mesh.vertices.size()),
                 /*shrink=*/0.0, /*shrinkClamp=*/0.0);
   if (exact.vertices.size() < 4) {
     throw std::runtime_error(path + ": mesh is flat or degenerate (its convex hull has " +

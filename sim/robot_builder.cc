@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -120,6 +121,83 @@ std::unique_ptr<btCollisionShape> MakeShape(const Geometry& geometry, const Link
   return nullptr;
 }
 
+// Implicit PD on one joint as a constraint row with compliance. The impulse λ over the step
+// solves λ/dt = kp (q_ref − q − dt v⁺) + kd (v_ref − v⁺), i.e. J v⁺ = b − c λ with
+// γ = kp dt + kd, b = (kp (q_ref − q) + kd v_ref) / γ and compliance c = 1 / (dt γ). Bullet's
+// PGS row update is Δλ = rhs − λ·cfm − (J Δv)·jacDiagABInv, hence jacDiagABInv = 1 / (d + c),
+// rhs = (b − J v) jacDiagABInv and cfm = c jacDiagABInv, with d = J M⁻¹ Jᵀ.
+class PdConstraint : public btMultiBodyConstraint {
+ public:
+  PdConstraint(btMultiBody* body, int link)
+      : btMultiBodyConstraint(body, body, link, body->getLink(link).m_parent, 1, false,
+                              MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {}
+
+  void Set(double kp, double kd, double q_ref, double v_ref, double lower_torque,
+           double upper_torque) {
+    kp_ = kp;
+    kd_ = kd;
+    q_ref_ = q_ref;
+    v_ref_ = v_ref;
+    lower_torque_ = lower_torque;
+    upper_torque_ = upper_torque;
+    enabled_ = true;
+  }
+  void Disable() {
+    enabled_ = false;
+    internalSetAppliedImpulse(0, 0.0);
+  }
+
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();
+    jacobianA(0)[6 + m_bodyA->getLink(m_linkA).m_dofOffset] = 1;
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+
+  // Every collider of a multibody lands in one island; any of them names it.
+  int getIslandIdA() const override { return IslandOf(m_bodyA); }
+  int getIslandIdB() const override { return IslandOf(m_bodyB); }
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    internalSetAppliedImpulse(0, 0.0);
+    const double gamma = kp_ * info.m_timeStep + kd_;
+    if (!enabled_ || !(gamma > 0.0)) return;
+    const double dt = info.m_timeStep;
+    const btVector3 zero(0, 0, 0);
+    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+    const double v = fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero,
+                                             zero, zero, 0.0, info, lower_torque_ * dt,
+                                             upper_torque_ * dt);
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
+    if (!(row.m_jacDiagABInv > 0.0)) return;  // a massless joint: Bullet disabled the row
+    const double d = 1.0 / row.m_jacDiagABInv;
+    const double q = m_bodyA->getJointPos(m_linkA);
+    const double b = (kp_ * (q_ref_ - q) + kd_ * v_ref_) / gamma;
+    const double c = 1.0 / (dt * gamma);
+    const double inverse = 1.0 / (d + c);
+    row.m_jacDiagABInv = inverse;
+    row.m_rhs = (b - v) * inverse;
+    row.m_cfm = c * inverse;
+  }
+
+  void debugDraw(btIDebugDraw*) override {}
+
+ private:
+  static int IslandOf(const btMultiBody* body) {
+    if (body->getBaseCollider() != nullptr) return body->getBaseCollider()->getIslandTag();
+    for (int i = 0; i < body->getNumLinks(); ++i) {
+      if (body->getLink(i).m_collider != nullptr) return body->getLink(i).m_collider->getIslandTag();
+    }
+    return -1;
+  }
+
+  bool enabled_ = false;
+  double kp_ = 0.0, kd_ = 0.0, q_ref_ = 0.0, v_ref_ = 0.0;
+  double lower_torque_ = 0.0, upper_torque_ = 0.0;
+};
+
 }  // namespace
 
 SimRobot::SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options)
@@ -128,6 +206,9 @@ SimRobot::SimRobot(World* world, const core::RobotModel& model, const RobotBuild
 SimRobot::~SimRobot() {
   btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
   for (auto& limit : limits_) dynamics->removeMultiBodyConstraint(limit.get());
+  for (auto& pd : pd_constraints_) {
+    if (pd) dynamics->removeMultiBodyConstraint(pd.get());
+  }
   for (auto& collider : colliders_) dynamics->removeCollisionObject(collider.get());
   if (multibody_) dynamics->removeMultiBody(multibody_.get());
 }
@@ -294,7 +375,9 @@ void SimRobot::Build() {
   btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
   dynamics->addMultiBody(multibody_.get());
 
-  // Colliders: one compound per body holding the shapes of all its links.
+  // Colliders: one compound per body holding the shapes of all its links. They enter the world
+  // only once the self-collision filter below is ready: the broadphase pairs them on insertion.
+  std::vector<std::pair<int, int>> collider_filters;  // broadphase group and mask
   for (int b = 0; b < num_bodies; ++b) {
     Body& body = bodies_[static_cast<size_t>(b)];
     std::vector<std::pair<btCollisionShape*, btTransform>> children;
@@ -333,6 +416,7 @@ void SimRobot::Build() {
     const int mask = static_base
                          ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
                          : int(btBroadphaseProxy::AllFilter);
+    collider_filters.emplace_back(group, mask);
     body.collider = collider.get();
     if (b == 0) {
       multibody_->setBaseCollider(collider.get());
@@ -340,7 +424,6 @@ void SimRobot::Build() {
       multibody_->getLink(b - 1).m_collider = collider.get();
     }
     colliders_.push_back(std::move(collider));
-    dynamics->addCollisionObject(colliders_.back().get(), group, mask);
   }
 
   // Self-collision filter: nearest ancestor body that has geometry.
@@ -368,6 +451,16 @@ void SimRobot::Build() {
     }
   }
 
+  {
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
+  for (size_t c = 0; c < colliders_.size(); ++c) {
+    dynamics->addCollisionObject(colliders_[c].get(), collider_filters[c].first,
+                                 collider_filters[c].second);
+  }
+
   // Joint limits as constraints.
   body_of_q_.assign(static_cast<size_t>(nq), -1);
   for (int b = 1; b < num_bodies; ++b) {
@@ -381,6 +474,18 @@ void SimRobot::Build() {
       limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
           multibody_.get(), b - 1, joint.lower, joint.upper));
       dynamics->addMultiBodyConstraint(limits_.back().get());
+    }
+  }
+
+  if (options_.pd_mode == PdMode::kImplicit) {
+    pd_constraints_.resize(static_cast<size_t>(nq));
+    for (int k = 0; k < nq; ++k) {
+      const int b = body_of_q_[static_cast<size_t>(k)];
+      if (b < 0) continue;
+      auto constraint = std::make_unique<PdConstraint>(multibody_.get(), b - 1);
+      constraint->finalizeMultiDof();
+      dynamics->addMultiBodyConstraint(constraint.get());
+      pd_constraints_[static_cast<size_t>(k)] = std::move(constraint);
     }
   }
 
@@ -535,21 +640,37 @@ void SimRobot::SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd&
   pd_enabled_ = true;
 }
 
-void SimRobot::DisablePd() { pd_enabled_ = false; }
+void SimRobot::DisablePd() {
+  pd_enabled_ = false;
+  for (auto& pd : pd_constraints_) {
+    if (pd) static_cast<PdConstraint*>(pd.get())->Disable();
+  }
+}
 
 void SimRobot::ApplyPd() {
   applied_torques_.setZero();
   saturated_.setConstant(false);
   if (!pd_enabled_) return;
+  const bool implicit = options_.pd_mode == PdMode::kImplicit;
   for (size_t k = 0; k < body_of_q_.size(); ++k) {
     const int b = body_of_q_[k];
     if (b < 0) continue;
     const auto i = static_cast<Eigen::Index>(k);
+    const double limit = effort_limits_[i] > 0.0 ? effort_limits_[i]
+                                                 : std::numeric_limits<double>::infinity();
+    if (implicit) {
+      // The feed-forward part is explicit; the PD part gets what is left of the effort.
+      const double ff = std::clamp(tau_ff_[i], -limit, limit);
+      static_cast<PdConstraint*>(pd_constraints_[k].get())
+          ->Set(kp_[i], kd_[i], q_ref_[i], v_ref_[i], -limit - ff, limit - ff);
+      if (ff != 0.0) multibody_->addJointTorque(b - 1, ff);
+      applied_torques_[i] = ff;
+      continue;
+    }
     const double q = multibody_->getJointPos(b - 1);
     const double v = multibody_->getJointVel(b - 1);
     double tau = kp_[i] * (q_ref_[i] - q) + kd_[i] * (v_ref_[i] - v) + tau_ff_[i];
-    const double limit = effort_limits_[i];
-    if (limit > 0.0 && std::abs(tau) > limit) {
+    if (std::abs(tau) > limit) {
       tau = std::copysign(limit, tau);
       saturated_[i] = true;
       ++saturation_counts_[i];
@@ -559,7 +680,21 @@ void SimRobot::ApplyPd() {
   }
 }
 
-void SimRobot::AfterStep() {}
+void SimRobot::AfterStep() {
+  if (!pd_enabled_ || options_.pd_mode != PdMode::kImplicit) return;
+  const double dt = world_->dt_s();
+  for (size_t k = 0; k < pd_constraints_.size(); ++k) {
+    if (!pd_constraints_[k]) continue;
+    const auto i = static_cast<Eigen::Index>(k);
+    const double tau_pd = pd_constraints_[k]->getAppliedImpulse(0) / dt;
+    applied_torques_[i] += tau_pd;
+    const double limit = effort_limits_[i];
+    if (limit > 0.0 && std::abs(applied_torques_[i]) >= limit * (1.0 - 1e-9)) {
+      saturated_[i] = true;
+      ++saturation_counts_[i];
+    }
+  }
+}
 
 bool SimRobot::StateIsFinite() const {
   if (!ToEigen(multibody_->getBasePos()).allFinite()) return false;

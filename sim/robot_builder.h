@@ -14,6 +14,7 @@
 class btCollisionShape;
 class btMultiBody;
 class btMultiBodyJointLimitConstraint;
+class btMultiBodyConstraint;
 class btMultiBodyLinkCollider;
 
 namespace rehearse::sim {
@@ -25,6 +26,21 @@ enum class CollisionGeometrySource {
   /// The `<visual>` elements (meshes become convex hulls), for models whose collision geometry
   /// is missing or too coarse.
   kVisual,
+};
+
+/// How SimRobot turns PD gains into joint torques.
+enum class PdMode {
+  /// τ = kp (q_ref − q) + kd (v_ref − v) from the state at the start of each step, clamped to
+  /// the effort limit and applied with addJointTorque. What a real joint controller running at
+  /// the step rate does; diverges when kp or kd is too stiff for the joint's effective inertia
+  /// at this dt (see StablePdGains in pd_gains.h).
+  kExplicitTorque,
+  /// The same PD law evaluated at the end of the step, τ = kp (q_ref − q⁺) + kd (v_ref − v⁺),
+  /// solved by Bullet's constraint solver together with contacts and limits (one 1-DoF
+  /// constraint row per joint whose impulse is bounded by effort_limit·dt). Unconditionally
+  /// stable, so real actuator gains work at 240 Hz on 15 g finger links; the applied torque is
+  /// the solver's impulse / dt (approximate to the solver's convergence).
+  kImplicit,
 };
 
 /// How AddRobot turns a RobotModel into a Bullet multibody.
@@ -62,6 +78,8 @@ struct RobotBuildOptions {
   /// Meshes whose exact hull has more vertices than this are simplified (see
   /// CachedConvexHullVertices).
   int max_hull_vertices = 100;
+  /// How PD targets become torques (SetPdTargets).
+  PdMode pd_mode = PdMode::kExplicitTorque;
   /// Bullet clamps every generalized velocity (joint rad/s or m/s, base m/s and rad/s) to this
   /// after each constraint impulse; Bullet's default of 100 is too low for a falling robot.
   double max_coordinate_velocity = 1000.0;
@@ -150,8 +168,10 @@ class SimRobot {
   /// N·m·s/rad or N·s/m. Gains of locked joints are ignored. Both default to zero.
   void SetPdGains(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd);
   /// Targets for PD tracking (model q order) and an optional feed-forward torque. From the next
-  /// Step() on, before every step, τ = kp (q_ref − q) + kd (v_ref − v) + τ_ff is computed from
-  /// the current state, clamped to ±effort_limit of the joint and applied with addJointTorque.
+  /// Step() on, every step applies τ = kp (q_ref − q) + kd (v_ref − v) + τ_ff, clamped to
+  /// ±effort_limit of the joint: computed from the state at the start of the step and applied
+  /// with addJointTorque (PdMode::kExplicitTorque), or solved at the end of the step
+  /// (PdMode::kImplicit).
   void SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& v_ref,
                     const Eigen::VectorXd* tau_ff = nullptr);
   /// Stops PD control: no joint torques from the next step on (the joints go limp).
@@ -249,6 +269,8 @@ class SimRobot {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits_;
+  // PdMode::kImplicit: one PD constraint per coordinate of q (nullptr for locked joints).
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> pd_constraints_;
 
   bool pd_enabled_ = false;
   Eigen::VectorXd kp_, kd_, q_ref_, v_ref_, tau_ff_, effort_limits_;

@@ -58,6 +58,11 @@ World::World(const WorldOptions& options) : options_(options) {
   // its support polygon at once, not one point per step.
   collision_configuration_->setPlaneConvexMultipointIterations();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
+  // One contact breaking threshold for every pair (gContactBreakingThreshold, 0.02 m) instead
+  // of one scaled by shape size (about 3 mm for a 0.2 m box, less for a finger): kinematic
+  // queries then see near misses up to 2 cm whatever the shapes.
+  dispatcher_->setDispatcherFlags(dispatcher_->getDispatcherFlags() &
+                                  ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   dynamics_world_ = std::make_unique<btMultiBodyDynamicsWorld>(

@@ -2,35 +2,38 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 namespace rehearse::core {
-namespace fs = std::filesystem;
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  fs::path temp = target;
-  temp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write (cannot create " + temp.string() + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temp, ignored);
-      throw std::runtime_error(path + ": write failed");
-    }
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  auto fail = [&](const std::string& why) {
+    throw std::runtime_error(path + ": cannot write: " + why);
+  };
+  std::FILE* file = std::fopen(temporary.c_str(), "wb");
+  if (file == nullptr) fail(temporary + ": " + std::strerror(errno));
+  int error = 0;
+  // Flushed to disk before the rename, so a crash leaves either the old file or the new one.
+  if (std::fwrite(text.data(), 1, text.size(), file) != text.size() || std::fflush(file) != 0 ||
+      ::fsync(::fileno(file)) != 0) {
+    error = errno;
   }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw std::runtime_error(path + ": cannot rename temporary file into place: " + ec.message());
+  if (std::fclose(file) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    std::remove(temporary.c_str());
+    fail(temporary + ": " + std::strerror(error));
+  }
+  std::error_code rename_error;
+  std::filesystem::rename(temporary, path, rename_error);
+  if (rename_error) {
+    std::remove(temporary.c_str());
+    fail("renaming " + temporary + ": " + rename_error.message());
   }
 }
 

@@ -145,9 +145,8 @@ Eigen::VectorXd RobotModel::effort_limits() const {
 }
 
 Eigen::VectorXd RobotModel::default_positions() const {
-  Eigen::VectorXd q = PerCoordinate(joints_, q_joints_, [](const Joint& j) {
-    return std::clamp(0.0, j.lower, j.upper);
-  });
+  Eigen::VectorXd q = PerCoordinate(
+      joints_, q_joints_, [](const Joint& j) { return std::clamp(0.0, j.lower, j.upper); });
   EnforceMimic(&q);
   return q;
 }

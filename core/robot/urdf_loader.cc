@@ -11,12 +11,12 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Eigenvalues>
 
 namespace rehearse::core {
 namespace fs = std::filesystem;
@@ -88,16 +88,15 @@ class Loader {
 
   std::string JointWhere(const std::string& name) const {
     auto it = index_.joint_line.find(name);
-    const std::string line =
-        it == index_.joint_line.end() ? "" : ":" + std::to_string(it->second);
+    const std::string line = it == index_.joint_line.end() ? "" : ":" + std::to_string(it->second);
     return source_ + line + ": <joint name=" + Quote(name) + ">";
   }
 
   void IndexElements() {
     tinyxml2::XMLDocument doc;
     if (doc.Parse(xml_.data(), xml_.size()) != tinyxml2::XML_SUCCESS) {
-      Fail(source_ + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " +
-           doc.ErrorStr());
+      Fail(source_ + ":" + std::to_string(doc.ErrorLineNum()) +
+           ": malformed XML: " + doc.ErrorStr());
     }
     const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
     if (robot == nullptr) Fail(source_ + ": expected a <robot> root element");
@@ -171,8 +170,8 @@ class Loader {
   }
 
   void RequireFinite(double v, const std::string& where, const std::string& what) const {
-    if (!std::isfinite(v)) Fail(where + ": " + what + " must be a finite number, found " +
-                                FormatNumber(v));
+    if (!std::isfinite(v))
+      Fail(where + ": " + what + " must be a finite number, found " + FormatNumber(v));
   }
 
   Eigen::Isometry3d ToIsometry(const urdf::Pose& pose, const std::string& where,
@@ -231,8 +230,7 @@ class Loader {
     }
     Fail(where + ": mesh " + Quote(filename) + ": unknown package " + Quote(package) +
          " (not given with --package " + package + "=DIR" +
-         (options_.search_parent_folders ? ", and not found in the URDF's parent folders)"
-                                         : ")"));
+         (options_.search_parent_folders ? ", and not found in the URDF's parent folders)" : ")"));
   }
 
   static bool PackageXmlNames(const fs::path& path, const std::string& package) {
@@ -302,8 +300,7 @@ class Loader {
     link->has_inertial = true;
     link->inertial.mass_kg = in.mass;
     link->inertial.p_link_com = X_link_inertial.translation();
-    link->inertial.I_com_link =
-        X_link_inertial.linear() * I * X_link_inertial.linear().transpose();
+    link->inertial.I_com_link = X_link_inertial.linear() * I * X_link_inertial.linear().transpose();
     if (in.mass > 0.0) {
       const Eigen::Vector3d moments =
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
@@ -370,9 +367,10 @@ class Loader {
         case urdf::Joint::FLOATING:
         case urdf::Joint::PLANAR:
         case urdf::Joint::UNKNOWN:
-          Fail(where + ": joint type must be revolute, continuous, prismatic or fixed (a "
-                       "floating base is chosen when simulating; use chained revolute joints "
-                       "for multi-axis joints)");
+          Fail(where +
+               ": joint type must be revolute, continuous, prismatic or fixed (a "
+               "floating base is chosen when simulating; use chained revolute joints "
+               "for multi-axis joints)");
       }
       joint.parent_link = link_index_.at(in->parent_link_name);
       joint.child_link = link_index_.at(in->child_link_name);
@@ -416,8 +414,8 @@ class Loader {
     }
   }
 
-  void ConvertLimits(const urdf::Joint& in, const std::string& where,
-                     const LimitDefaults& defaults, Joint* joint) {
+  void ConvertLimits(const urdf::Joint& in, const std::string& where, const LimitDefaults& defaults,
+                     Joint* joint) {
     if (joint->type == JointType::kFixed) return;
     const bool prismatic = joint->type == JointType::kPrismatic;
     double velocity = 0.0;
@@ -429,8 +427,8 @@ class Loader {
       RequireFinite(in.limits->effort, where, "limit effort");
       velocity = in.limits->velocity;
       effort = in.limits->effort;
-      if (velocity < 0.0) Fail(where + ": limit velocity must be >= 0, found " +
-                               FormatNumber(velocity));
+      if (velocity < 0.0)
+        Fail(where + ": limit velocity must be >= 0, found " + FormatNumber(velocity));
       if (effort < 0.0) Fail(where + ": limit effort must be >= 0, found " + FormatNumber(effort));
     }
     if (joint->type == JointType::kContinuous) {
@@ -471,9 +469,10 @@ class Loader {
     std::vector<int> body_of(links_.size(), 0);
     for (size_t l = 0; l < links_.size(); ++l) {
       const int joint = links_[l].parent_joint;
-      body_of[l] = (joint >= 0 && joints_[static_cast<size_t>(joint)].type == JointType::kFixed)
-                       ? body_of[static_cast<size_t>(joints_[static_cast<size_t>(joint)].parent_link)]
-                       : static_cast<int>(l);
+      body_of[l] =
+          (joint >= 0 && joints_[static_cast<size_t>(joint)].type == JointType::kFixed)
+              ? body_of[static_cast<size_t>(joints_[static_cast<size_t>(joint)].parent_link)]
+              : static_cast<int>(l);
       body_mass[static_cast<size_t>(body_of[l])] += links_[l].inertial.mass_kg;
     }
     for (size_t l = 0; l < links_.size(); ++l) {

@@ -23,9 +23,8 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 bool IsMotionExtension(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".csv" || ext == ".json";
 }
 
@@ -55,11 +54,16 @@ MotionReport CheckOne(const std::string& path, const RobotModel& model, const Ga
 }
 
 nlohmann::json ViolationToJson(const Violation& v) {
-  return {{"check", v.check},         {"subject", v.subject},
-          {"frame", v.frame},         {"time_s", v.time_s},
-          {"first_frame", v.first_frame}, {"last_frame", v.last_frame},
-          {"value", v.value},         {"limit", v.limit},
-          {"unit", v.unit}};
+  return {{"check", v.check},
+          {"subject", v.subject},
+          {"frame", v.frame},
+          {"time_s", v.time_s},
+          {"first_frame", v.first_frame},
+          {"last_frame", v.last_frame},
+          {"value", v.value},
+          {"limit", v.limit},
+          {"unit", v.unit},
+          {"what", v.what}};
 }
 
 }  // namespace
@@ -132,7 +136,8 @@ BatchReport RunBatch(const std::vector<std::string>& files, const RobotModel& mo
       if (progress) progress(done, static_cast<int>(files.size()), batch.motions[i]);
     }
   };
-  const int threads = std::min<int>(batch.jobs, static_cast<int>(std::max<size_t>(1, files.size())));
+  const int threads =
+      std::min<int>(batch.jobs, static_cast<int>(std::max<size_t>(1, files.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

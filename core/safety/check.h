@@ -27,6 +27,9 @@ struct Violation {
   double value = 0.0;
   double limit = 0.0;
   std::string unit;
+  /// A few words on what the breach is, when the check has several kinds (e.g. "below the
+  /// floor", "non-foot link touches the floor").
+  std::string what;
 };
 
 /// What one check found for one motion.
@@ -77,11 +80,13 @@ class Check {
 class ViolationCollector {
  public:
   ViolationCollector(std::string check, std::string unit);
-  /// Records that `subject` breached `limit` with `value` at `frame` (time `time_s`). `severity`
+  /// Records that `subject` breached `limit` with `value` at `frame` (time `time_s`); frames
+  /// must not decrease per subject, and several records for one frame are one. `severity`
   /// orders values within a run (larger is worse), e.g. |value| − |limit|. `unit` overrides the
-  /// collector's unit for this subject (e.g. "m" for a prismatic joint).
+  /// collector's unit for this subject (e.g. "m" for a prismatic joint); `what` fills
+  /// Violation::what. Runs are kept apart per (subject, what).
   void Add(const std::string& subject, int frame, double time_s, double value, double limit,
-           double severity, const std::string& unit = {});
+           double severity, const std::string& unit = {}, const std::string& what = {});
   /// The merged violations, sorted by first frame then subject.
   std::vector<Violation> Finish();
 

@@ -18,8 +18,8 @@ double OverrideOr(const std::map<std::string, double>& overrides, const std::str
 
 }  // namespace
 
-void ValidateJointOverrides(const std::map<std::string, double>& overrides,
-                            const RobotModel& model, const std::string& key) {
+void ValidateJointOverrides(const std::map<std::string, double>& overrides, const RobotModel& model,
+                            const std::string& key) {
   for (const auto& [name, limit] : overrides) {
     if (model.FindPosition(name) < 0) {
       throw std::invalid_argument(key + ": '" + name + "' is not a moving joint of robot '" +
@@ -103,7 +103,8 @@ CheckOutcome JointAccelerationCheck::Run(const MotionInput& input) const {
       const double v12 = (motion.q(f + 1, k) - motion.q(f, k)) / (t2 - t1);
       const double a = 2.0 * (v12 - v01) / (t2 - t0);
       max_ratio = std::max(max_ratio, std::abs(a) / limit);
-      if (std::abs(a) > limit) collector.Add(joint.name, f, t1, a, limit, std::abs(a) - limit, unit);
+      if (std::abs(a) > limit)
+        collector.Add(joint.name, f, t1, a, limit, std::abs(a) - limit, unit);
     }
   }
   CheckOutcome outcome;

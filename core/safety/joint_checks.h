@@ -45,7 +45,7 @@ class JointAccelerationCheck final : public Check {
 };
 
 /// Throws std::invalid_argument naming the first override key that is not a joint of `model`.
-void ValidateJointOverrides(const std::map<std::string, double>& overrides,
-                            const RobotModel& model, const std::string& key);
+void ValidateJointOverrides(const std::map<std::string, double>& overrides, const RobotModel& model,
+                            const std::string& key);
 
 }  // namespace rehearse::core

@@ -12,8 +12,8 @@
 namespace rehearse::core {
 namespace {
 
-using Field = std::variant<double*, int*, bool*, std::vector<std::string>*,
-                           std::map<std::string, double>*>;
+using Field =
+    std::variant<double*, int*, bool*, std::vector<std::string>*, std::map<std::string, double>*>;
 
 // Every key of the file, section by section, with where its value lives. One table serves
 // reading, writing and the list of known keys, so they cannot drift apart.
@@ -37,10 +37,9 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, Field>>>> 
         {"penetration_tolerance_m", &c.ground.penetration_tolerance_m},
         {"contact_distance_m", &c.ground.contact_distance_m}}},
       {"balance",
-       {{"contact_distance_m", &c.balance.contact_distance_m},
-        {"margin_m", &c.balance.margin_m}}},
+       {{"contact_distance_m", &c.balance.contact_distance_m}, {"margin_m", &c.balance.margin_m}}},
       {"physics_replay",
-       {{"time_step_s", &pr.time_step_s},
+       {{"rate_hz", &pr.rate_hz},
         {"solver_iterations", &pr.solver_iterations},
         {"stiffness_per_effort", &pr.stiffness_per_effort},
         {"damping_ratio", &pr.damping_ratio},

@@ -54,8 +54,8 @@ struct SafetyConfig {
   } balance;
 
   struct PhysicsReplay {
-    /// Physics time step (s) and constraint-solver iterations.
-    double time_step_s = 1.0 / 240.0;
+    /// Physics rate (Hz; the fixed time step is its inverse) and constraint-solver iterations.
+    double rate_hz = 240.0;
     int solver_iterations = 20;
     /// PD gains: kp_i = stiffness_per_effort · effort_limit_i, kd_i = damping_ratio ·
     /// 2·sqrt(kp_i · reflected inertia), see sim/physics_replay.h.

@@ -1,5 +1,7 @@
 #include "core/trajectory/joint_trajectory.h"
 
+#include "core/common/atomic_file.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -571,29 +573,6 @@ void AppendBase(const BasePose& pose, std::string_view separator, std::string* o
   }
 }
 
-/// Writes `contents` to `path` through a temporary file beside it and a rename.
-void WriteAtomically(const std::string& path, const std::string& contents) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* file = std::fopen(temporary.c_str(), "wb");
-  if (file == nullptr) Fail(path + ": cannot write: " + temporary + ": " + std::strerror(errno));
-  int error = 0;
-  if (std::fwrite(contents.data(), 1, contents.size(), file) != contents.size() ||
-      std::fflush(file) != 0 || ::fsync(::fileno(file)) != 0) {
-    error = errno;
-  }
-  if (std::fclose(file) != 0 && error == 0) error = errno;
-  if (error != 0) {
-    std::remove(temporary.c_str());
-    Fail(path + ": cannot write: " + temporary + ": " + std::strerror(error));
-  }
-  std::error_code rename_error;
-  std::filesystem::rename(temporary, path, rename_error);
-  if (rename_error) {
-    std::remove(temporary.c_str());
-    Fail(path + ": cannot write: renaming " + temporary + ": " + rename_error.message());
-  }
-}
-
 }  // namespace
 
 void WriteTrajectoryCsv(const JointTrajectory& trajectory, const std::string& path) {
@@ -616,7 +595,7 @@ void WriteTrajectoryCsv(const JointTrajectory& trajectory, const std::string& pa
     }
     out += "\n";
   }
-  WriteAtomically(path, out);
+  WriteFileAtomically(path, out);
 }
 
 void WriteTrajectoryJson(const JointTrajectory& trajectory, const std::string& path) {
@@ -652,7 +631,7 @@ void WriteTrajectoryJson(const JointTrajectory& trajectory, const std::string& p
     out += "\n  ]";
   }
   out += "\n}\n";
-  WriteAtomically(path, out);
+  WriteFileAtomically(path, out);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -42,11 +42,13 @@ TEST(KinematicsTest, BasePoseMovesEverythingRigidly) {
   for (int i = 0; i < q.size(); ++i) q[i] = 0.5 * u(rng);
   Eigen::Isometry3d X_world_root = Eigen::Isometry3d::Identity();
   X_world_root.translate(Eigen::Vector3d(u(rng), u(rng), u(rng)));
-  X_world_root.rotate(Eigen::AngleAxisd(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
+  X_world_root.rotate(
+      Eigen::AngleAxisd(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
   const auto at_origin = ForwardKinematics(model, Eigen::Isometry3d::Identity(), q);
   const auto moved = ForwardKinematics(model, X_world_root, q);
   for (size_t i = 0; i < at_origin.size(); ++i) {
-    EXPECT_TRUE(moved[i].isApprox(X_world_root * at_origin[i], 1e-12)) << model.link(static_cast<int>(i)).name;
+    EXPECT_TRUE(moved[i].isApprox(X_world_root * at_origin[i], 1e-12))
+        << model.link(static_cast<int>(i)).name;
   }
   const Eigen::Vector3d com0 = CenterOfMass(model, at_origin);
   EXPECT_TRUE(CenterOfMass(model, moved).isApprox(X_world_root * com0, 1e-12));

@@ -181,8 +181,7 @@ TEST(UrdfLoaderTest, RefusesNaNAndInf) {
 }
 
 TEST(UrdfLoaderTest, RefusesMissingMeshFile) {
-  const std::string error =
-      LoadError("meshes/cube.stl", "meshes/no_such_cube.stl");
+  const std::string error = LoadError("meshes/cube.stl", "meshes/no_such_cube.stl");
   EXPECT_THAT(error, HasSubstr("<link name='hand'>"));
   EXPECT_THAT(error, HasSubstr("no_such_cube.stl"));
   EXPECT_THAT(error, HasSubstr("does not exist"));
@@ -201,8 +200,8 @@ TEST(UrdfLoaderTest, RefusesMalformedXmlWithLine) {
 }
 
 TEST(UrdfLoaderTest, RefusesFloatingJoint) {
-  const std::string error =
-      LoadError(R"(<joint name="wrist" type="continuous">)", R"(<joint name="wrist" type="floating">)");
+  const std::string error = LoadError(R"(<joint name="wrist" type="continuous">)",
+                                      R"(<joint name="wrist" type="floating">)");
   EXPECT_THAT(error, HasSubstr("<joint name='wrist'>"));
   EXPECT_THAT(error, HasSubstr("joint type"));
 }

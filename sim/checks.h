@@ -1,0 +1,19 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/safety/check.h"
+#include "core/safety/safety_config.h"
+
+namespace rehearse::sim {
+
+/// Every check of the gate, kinematic (core) and physical (sim), configured from `config`:
+/// joint_position, joint_velocity, joint_acceleration, ground, balance, self_collision,
+/// physics_replay. Throws std::invalid_argument on a malformed allowed pair.
+std::vector<std::unique_ptr<core::Check>> MakeAllChecks(const core::SafetyConfig& config);
+
+/// Names of MakeAllChecks' checks in the order the gate runs them.
+std::vector<std::string> AllCheckNames();
+
+}  // namespace rehearse::sim

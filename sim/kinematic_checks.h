@@ -1,0 +1,53 @@
+#pragma once
+
+#include "core/safety/check.h"
+#include "core/safety/safety_config.h"
+
+namespace rehearse::sim {
+
+/// `self_collision`: replays the motion kinematically in Bullet (no dynamics) and reports
+/// every pair of links whose penetration exceeds the tolerance. Pairs where one link is the
+/// nearest ancestor with geometry of the other never count (sim/robot_builder.h), nor the
+/// configured allowed pairs.
+class SelfCollisionCheck final : public core::Check {
+ public:
+  explicit SelfCollisionCheck(core::SafetyConfig::SelfCollision params);
+  std::string_view name() const override { return "self_collision"; }
+  int cost() const override { return 3; }
+  core::CheckOutcome Run(const core::MotionInput& input) const override;
+
+ private:
+  core::SafetyConfig::SelfCollision params_;
+  std::vector<std::pair<std::string, std::string>> allowed_;
+};
+
+/// `ground`: with the base placed as sim::MotionBasePoses does, no link may reach more than
+/// the tolerance below the floor, and no link other than the feet may touch it.
+class GroundCheck final : public core::Check {
+ public:
+  explicit GroundCheck(core::SafetyConfig::Ground params) : params_(std::move(params)) {}
+  std::string_view name() const override { return "ground"; }
+  int cost() const override { return 2; }
+  core::CheckOutcome Run(const core::MotionInput& input) const override;
+
+ private:
+  core::SafetyConfig::Ground params_;
+};
+
+/// `balance`: quasi-static balance. At every frame the centre of mass, projected on the floor,
+/// must lie inside the convex hull of the foot points touching the floor (by the margin);
+/// a frame where no foot touches the floor fails too.
+class BalanceCheck final : public core::Check {
+ public:
+  BalanceCheck(core::SafetyConfig::Balance params, std::vector<std::string> foot_links)
+      : params_(params), foot_links_(std::move(foot_links)) {}
+  std::string_view name() const override { return "balance"; }
+  int cost() const override { return 2; }
+  core::CheckOutcome Run(const core::MotionInput& input) const override;
+
+ private:
+  core::SafetyConfig::Balance params_;
+  std::vector<std::string> foot_links_;
+};
+
+}  // namespace rehearse::sim

@@ -1,0 +1,313 @@
+#include "sim/physics_replay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include "core/robot/kinematics.h"
+#include "sim/link_hulls.h"
+#include "sim/robot_builder.h"
+#include "sim/world.h"
+
+namespace rehearse::sim {
+namespace {
+
+// Largest ω·dt allowed for a joint's own oscillator; symplectic Euler is stable below 2.
+constexpr double kOmegaDt = 1.0;
+
+// The motion's command at time t: linear interpolation of q and of the base pose, with the
+// segment's finite-difference velocities.
+struct Command {
+  Eigen::VectorXd q;
+  Eigen::VectorXd v;
+  Eigen::Isometry3d X_world_root = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d v_world_root = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_world_root = Eigen::Vector3d::Zero();
+  // The motion frame nearest to t, for reports.
+  int frame = 0;
+};
+
+class Interpolator {
+ public:
+  Interpolator(const core::BoundTrajectory& motion, const std::vector<Eigen::Isometry3d>& bases)
+      : motion_(motion), bases_(bases) {}
+
+  // Fills `out` for time t (clamped to the motion); holds still before the first frame.
+  void At(double t, bool hold_first, Command* out) {
+    const std::vector<double>& times = motion_.times_s;
+    const int last = motion_.num_frames() - 1;
+    if (hold_first || last == 0 || t <= times.front()) {
+      out->q = motion_.q.row(0).transpose();
+      out->v.setZero(out->q.size());
+      out->X_world_root = bases_.front();
+      out->v_world_root.setZero();
+      out->w_world_root.setZero();
+      out->frame = 0;
+      return;
+    }
+    if (t >= times.back()) {
+      out->q = motion_.q.row(last).transpose();
+      out->v.setZero(out->q.size());
+      out->X_world_root = bases_.back();
+      out->v_world_root.setZero();
+      out->w_world_root.setZero();
+      out->frame = last;
+      return;
+    }
+    while (segment_ + 1 < last && times[static_cast<size_t>(segment_ + 1)] <= t) ++segment_;
+    const int i = segment_;
+    const double t0 = times[static_cast<size_t>(i)];
+    const double t1 = times[static_cast<size_t>(i + 1)];
+    const double h = t1 - t0;
+    const double s = (t - t0) / h;
+    out->q = (1.0 - s) * motion_.q.row(i).transpose() + s * motion_.q.row(i + 1).transpose();
+    out->v = (motion_.q.row(i + 1) - motion_.q.row(i)).transpose() / h;
+    const Eigen::Isometry3d& A = bases_[static_cast<size_t>(i)];
+    const Eigen::Isometry3d& B = bases_[static_cast<size_t>(i + 1)];
+    const Eigen::Quaterniond qa(A.linear());
+    const Eigen::Quaterniond qb(B.linear());
+    out->X_world_root = Eigen::Isometry3d::Identity();
+    out->X_world_root.translation() = (1.0 - s) * A.translation() + s * B.translation();
+    out->X_world_root.linear() = qa.slerp(s, qb).toRotationMatrix();
+    out->v_world_root = (B.translation() - A.translation()) / h;
+    const Eigen::AngleAxisd delta(B.linear() * A.linear().transpose());
+    out->w_world_root = delta.axis() * delta.angle() / h;
+    out->frame = s < 0.5 ? i : i + 1;
+  }
+
+ private:
+  const core::BoundTrajectory& motion_;
+  const std::vector<Eigen::Isometry3d>& bases_;
+  int segment_ = 0;
+};
+
+// Rotation vector taking orientation `from` to `to`, in the world frame.
+Eigen::Vector3d RotationError(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
+  const Eigen::AngleAxisd error(to * from.transpose());
+  return error.axis() * error.angle();
+}
+
+}  // namespace
+
+std::vector<std::string> FingerJoints(const core::RobotModel& model) {
+  std::vector<std::string> fingers;
+  for (const core::Joint& joint : model.joints()) {
+    if (joint.q_index >= 0 && (joint.name.rfind("L_", 0) == 0 || joint.name.rfind("R_", 0) == 0)) {
+      fingers.push_back(joint.name);
+    }
+  }
+  return fingers;
+}
+
+void PdGainsForReplay(const core::RobotModel& model, const Eigen::VectorXd& q,
+                      const core::SafetyConfig::PhysicsReplay& params,
+                      const std::vector<int>& foot_links, Eigen::VectorXd* kp,
+                      Eigen::VectorXd* kd) {
+  const double dt = 1.0 / params.rate_hz;
+  const std::vector<Eigen::Isometry3d> X_world_link =
+      core::ForwardKinematics(model, Eigen::Isometry3d::Identity(), q);
+  kp->resize(model.num_positions());
+  kd->resize(model.num_positions());
+  for (int k = 0; k < model.num_positions(); ++k) {
+    const core::Joint& joint = model.joint(model.joint_of_q(k));
+    const Eigen::Isometry3d& X_world_joint = X_world_link[static_cast<size_t>(joint.child_link)];
+    const Eigen::Vector3d axis = X_world_joint.linear() * joint.axis;
+    const Eigen::Vector3d origin = X_world_joint.translation();
+    // A joint between the root and a foot carries the rest of the robot when that foot stands
+    // on the floor; any other joint moves its subtree.
+    bool supports = false;
+    for (int foot : foot_links) supports = supports || model.IsAncestor(joint.child_link, foot);
+    double inertia = 0.0;
+    for (size_t l = 0; l < model.links().size(); ++l) {
+      const bool in_subtree = model.IsAncestor(joint.child_link, static_cast<int>(l));
+      if (in_subtree == supports) continue;
+      const core::Inertial& in = model.links()[l].inertial;
+      if (joint.type == core::JointType::kPrismatic) {
+        inertia += in.mass_kg;
+        continue;
+      }
+      const Eigen::Matrix3d R = X_world_link[l].linear();
+      const Eigen::Vector3d r = X_world_link[l] * in.p_link_com - origin;
+      const Eigen::Vector3d r_perp = r - r.dot(axis) * axis;
+      inertia +=
+          axis.dot(R * in.I_com_link * R.transpose() * axis) + in.mass_kg * r_perp.squaredNorm();
+    }
+    inertia = std::max(inertia, 1e-9);
+    const double kp_wanted = params.stiffness_per_effort * joint.effort_limit;
+    const double kp_stable = inertia * std::pow(kOmegaDt / dt, 2);
+    (*kp)[k] = std::min(kp_wanted, kp_stable);
+    const double kd_wanted = params.damping_ratio * 2.0 * std::sqrt((*kp)[k] * inertia);
+    (*kd)[k] = std::min(kd_wanted, 0.5 * inertia / dt);
+  }
+}
+
+PhysicsReplayCheck::PhysicsReplayCheck(core::SafetyConfig::PhysicsReplay params,
+                                       std::vector<std::string> foot_links)
+    : params_(params), foot_links_(std::move(foot_links)) {}
+
+core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const {
+  const core::RobotModel& model = input.model;
+  const core::BoundTrajectory& motion = input.motion;
+  const LinkHulls hulls(model);
+  const std::vector<int> feet = FindFootLinks(model, hulls, foot_links_);
+  const std::vector<Eigen::Isometry3d> bases = MotionBasePoses(model, hulls, feet, motion);
+  const bool assisted = motion.base_poses.has_value();
+
+  WorldOptions world_options;
+  world_options.dt_s = 1.0 / params_.rate_hz;
+  world_options.solver_iterations = params_.solver_iterations;
+  World world(world_options);
+  RobotBuildOptions build;
+  build.fixed_base = false;
+  build.self_collision = false;  // the self_collision check covers it, kinematically
+  build.joint_limits = false;    // the joint_position check covers limits; here: dynamics
+  std::vector<bool> tracked(static_cast<size_t>(model.num_positions()), true);
+  if (params_.lock_fingers) {
+    for (const std::string& finger : FingerJoints(model)) {
+      const int k = model.FindPosition(finger);
+      build.locked_joints[finger] = motion.q(0, k);
+      tracked[static_cast<size_t>(k)] = false;
+    }
+  }
+  SimRobot& robot = AddRobot(world, model, build);
+  const Eigen::VectorXd q0 = motion.q.row(0).transpose();
+  Eigen::VectorXd kp, kd;
+  PdGainsForReplay(model, q0, params_, feet, &kp, &kd);
+  robot.SetPdGains(kp, kd);
+  robot.SetState(bases.front(), q0);
+
+  std::vector<bool> is_foot(model.links().size(), false);
+  for (int link : feet) is_foot[static_cast<size_t>(link)] = true;
+
+  core::ViolationCollector collector(std::string(name()), "");
+  Interpolator interpolator(motion, bases);
+  Command command;
+  const double t_start = motion.times_s.front();
+  const double settle_s = std::max(0.0, params_.settle_s);
+  const double total_s = settle_s + (motion.times_s.back() - t_start);
+  const auto steps = static_cast<int64_t>(std::ceil(total_s * params_.rate_hz - 1e-9));
+  btMultiBody* multibody = robot.bullet_multibody();
+
+  double max_tracking = 0.0;
+  double max_force = 0.0;
+  double max_torque = 0.0;
+  double sum_force = 0.0;
+  int64_t played = 0;
+  int64_t executed = 0;
+  std::string fall;
+  robot.ResetSaturationCounts();
+  for (int64_t step = 0; step < steps; ++step) {
+    const double t_sim = static_cast<double>(step) / params_.rate_hz;
+    const bool settling = t_sim < settle_s;
+    const double t_motion = t_start + std::max(0.0, t_sim - settle_s);
+    interpolator.At(t_motion, settling, &command);
+    robot.SetPdTargets(command.q, command.v);
+
+    const Eigen::Isometry3d X_world_root = robot.BasePose();
+    if (assisted) {
+      const BaseVelocity velocity = robot.BaseVelocityWorld();
+      const Eigen::Vector3d force =
+          params_.assist_linear_stiffness *
+              (command.X_world_root.translation() - X_world_root.translation()) +
+          params_.assist_linear_damping * (command.v_world_root - velocity.v_world_root);
+      const Eigen::Vector3d torque =
+          params_.assist_angular_stiffness *
+              RotationError(command.X_world_root.linear(), X_world_root.linear()) +
+          params_.assist_angular_damping * (command.w_world_root - velocity.w_world_root);
+      multibody->addBaseForce(btVector3(force.x(), force.y(), force.z()));
+      multibody->addBaseTorque(btVector3(torque.x(), torque.y(), torque.z()));
+      if (!settling) {
+        max_force = std::max(max_force, force.norm());
+        max_torque = std::max(max_torque, torque.norm());
+        sum_force += force.norm();
+      }
+    }
+    if (world.Step() != StepStatus::kOk) {
+      collector.Add(model.link(0).name, command.frame,
+                    motion.times_s[static_cast<size_t>(command.frame)],
+                    std::numeric_limits<double>::quiet_NaN(), 0.0, 1.0, "",
+                    "simulation diverged (non-finite state)");
+      fall = "diverged";
+      break;
+    }
+    ++executed;
+    if (!settling) ++played;
+
+    // Fall and tracking, measured against the command of this step.
+    const int frame = command.frame;
+    const double t_report = motion.times_s[static_cast<size_t>(frame)];
+    const Eigen::Isometry3d X_after = robot.BasePose();
+    const double drop = command.X_world_root.translation().z() - X_after.translation().z();
+    if (drop > params_.max_pelvis_drop_m) {
+      collector.Add(model.link(0).name, frame, t_report, drop, params_.max_pelvis_drop_m, drop, "m",
+                    "fall: root link dropped");
+      fall = "root link dropped";
+    }
+    const double tilt =
+        Eigen::AngleAxisd(X_after.linear() * command.X_world_root.linear().transpose()).angle();
+    if (tilt > params_.max_tilt_rad) {
+      collector.Add(model.link(0).name, frame, t_report, tilt, params_.max_tilt_rad, tilt, "rad",
+                    "fall: root link tilted");
+      fall = "root link tilted";
+    }
+    if (params_.fail_on_non_foot_contact) {
+      for (const Contact& contact : robot.GroundContacts()) {
+        if (contact.link_a >= 0 && !is_foot[static_cast<size_t>(contact.link_a)]) {
+          collector.Add(model.link(contact.link_a).name, frame, t_report, contact.distance_m, 0.0,
+                        1.0, "m", "fall: non-foot link on the floor");
+          fall = "non-foot link on the floor";
+        }
+      }
+    }
+    const Eigen::VectorXd error = (robot.JointPositions() - command.q).cwiseAbs();
+    for (int k = 0; k < model.num_positions(); ++k) {
+      if (!tracked[static_cast<size_t>(k)]) continue;
+      max_tracking = std::max(max_tracking, error[k]);
+      if (error[k] > params_.max_tracking_error_rad) {
+        const bool prismatic = model.joint(model.joint_of_q(k)).type == core::JointType::kPrismatic;
+        collector.Add(model.joint(model.joint_of_q(k)).name, frame, t_report, error[k],
+                      params_.max_tracking_error_rad, error[k], prismatic ? "m" : "rad",
+                      "tracking error");
+      }
+    }
+    if (!fall.empty()) break;
+  }
+
+  core::CheckOutcome outcome;
+  outcome.check = std::string(name());
+  outcome.violations = collector.Finish();
+  outcome.passed = outcome.violations.empty();
+  outcome.figures["sim_steps"] = static_cast<double>(played);
+  outcome.figures["max_tracking_error_rad"] = max_tracking;
+  if (assisted) {
+    outcome.figures["max_assist_force_n"] = max_force;
+    outcome.figures["max_assist_torque_nm"] = max_torque;
+    outcome.figures["mean_assist_force_n"] =
+        played > 0 ? sum_force / static_cast<double>(played) : 0.0;
+    outcome.notes.push_back("base held to the motion's base trajectory by a soft constraint");
+  } else {
+    outcome.notes.push_back("base free: the robot stands on its own");
+  }
+  if (!fall.empty()) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "replay stopped at t = %.3f s: %s",
+                  static_cast<double>(played) / params_.rate_hz + t_start, fall.c_str());
+    outcome.notes.push_back(line);
+  }
+  const Eigen::VectorXi& saturation = robot.saturation_counts();
+  for (int k = 0; k < model.num_positions(); ++k) {
+    if (saturation[k] == 0) continue;
+    char line[200];
+    std::snprintf(line, sizeof(line), "%s at its effort limit in %d of %lld steps",
+                  model.joint(model.joint_of_q(k)).name.c_str(), saturation[k],
+                  static_cast<long long>(executed));
+    outcome.notes.push_back(line);
+  }
+  return outcome;
+}
+
+}  // namespace rehearse::sim

@@ -1,0 +1,92 @@
+// Steps per second of humanoid58 standing on the ground under PD at 240 Hz.
+//
+//   physics_bench --benchmark_filter=Humanoid58
+//
+// items_per_second is physics steps per second (240 of them are one simulated second). The
+// counters report the pelvis height after the run and the ground contact count, so a run in
+// which the robot fell is visible.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "core/robot/urdf_loader.h"
+#include "sim/pd_gains.h"
+#include "sim/robot_builder.h"
+#include "sim/world.h"
+
+namespace rehearse::sim {
+namespace {
+
+constexpr double kDt = 1.0 / 240.0;
+// Pelvis height at which the soles of humanoid58 rest on z = 0 at q = 0 (its README).
+constexpr double kStandingPelvisHeight = 0.930;
+// PD bandwidth: ω·dt = 0.5, the explicit-PD stability margin (see StablePdGains).
+constexpr double kPdFrequency = 0.5 / kDt;
+
+std::string Humanoid58Path() {
+  return std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58/humanoid58.urdf";
+}
+
+bool IsFingerJoint(const std::string& name) {
+  return name.rfind("L_", 0) == 0 || name.rfind("R_", 0) == 0;
+}
+
+void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_collision) {
+  const std::string path = Humanoid58Path();
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("humanoid58 asset absent: " + path).c_str());
+    return;
+  }
+  const core::LoadedRobot loaded = core::LoadRobotModel(path);
+  const core::RobotModel& model = *loaded.model;
+  WorldOptions world_options;
+  world_options.dt_s = kDt;
+  World world(world_options);
+  RobotBuildOptions options;
+  options.self_collision = self_collision;
+  const Eigen::VectorXd q0 = model.default_positions();
+  if (lock_fingers) {
+    for (int k = 0; k < model.num_positions(); ++k) {
+      const std::string& name = model.joint(model.joint_of_q(k)).name;
+      if (IsFingerJoint(name)) options.locked_joints[name] = q0[k];
+    }
+  }
+  SimRobot& robot = AddRobot(world, model, options);
+  Eigen::Isometry3d X_world_pelvis = Eigen::Isometry3d::Identity();
+  X_world_pelvis.translation().z() = kStandingPelvisHeight;
+  robot.SetState(X_world_pelvis, q0);
+  const PdGains gains = StablePdGains(model, q0, kDt, kPdFrequency);
+  robot.SetPdGains(gains.kp, gains.kd);
+  robot.SetPdTargets(q0, Eigen::VectorXd::Zero(model.num_positions()));
+
+  for (auto _ : state) {
+    if (world.Step() != StepStatus::kOk) {
+      state.SkipWithError("simulation state became non-finite");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["dof"] = static_cast<double>(model.num_positions() - static_cast<int>(options.locked_joints.size()));
+  state.counters["bodies"] = robot.num_bodies();
+  state.counters["pelvis_z_m"] = robot.BasePose().translation().z();
+  state.counters["ground_points"] = static_cast<double>(robot.GroundContacts().size());
+  state.counters["sim_s"] = world.time_s();
+}
+
+void BM_Humanoid58AllDofSelfCollision(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true);
+}
+void BM_Humanoid58FingersLockedNoSelfCollision(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false);
+}
+
+BENCHMARK(BM_Humanoid58AllDofSelfCollision)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollision)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace rehearse::sim
+
+BENCHMARK_MAIN();
