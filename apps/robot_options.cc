@@ -18,8 +18,10 @@ std::string DefaultRobotPath() {
 }
 
 void RobotFlags::Add(CLI::App* command) {
-  command->add_option("--package", packages,
-                      "Resolve package://NAME/... meshes in DIR (NAME=DIR, repeatable)");
+  command
+      ->add_option("--package", packages,
+                   "Resolve package://NAME/... meshes in DIR (NAME=DIR, repeatable)")
+      ->allow_extra_args(false);
 }
 
 core::LoadedRobot RobotFlags::Load(const std::string& urdf_path) const {

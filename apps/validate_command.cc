@@ -166,8 +166,9 @@ void AddValidateCommand(CLI::App& app) {
   command->add_option("--jobs,-j", args->jobs, "Motions checked in parallel (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--report", args->report, "Write a JSON report here (atomically)");
-  command->add_option("--checks", args->checks, "Only these checks (comma-separated)")
-      ->delimiter(',');
+  command->add_option("--checks", args->checks, "Only these checks (comma-separated, repeatable)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   command->add_option("--config", args->config,
                       "Safety parameters YAML overriding the defaults (see --print-config)");
   command->add_flag("--ignore-unknown-joints", args->ignore_unknown_joints,

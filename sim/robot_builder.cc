@@ -198,6 +198,26 @@ class PdConstraint : public btMultiBodyConstraint {
   double lower_torque_ = 0.0, upper_torque_ = 0.0;
 };
 
+// A joint limit that adds its two solver rows only in steps where the joint may reach a bound.
+// Bullet's own limit always adds both rows, and with 58 joints those 116 mostly idle rows cost
+// a quarter of the step.
+class NearLimitConstraint : public btMultiBodyJointLimitConstraint {
+ public:
+  NearLimitConstraint(btMultiBody* body, int link, double lower, double upper)
+      : btMultiBodyJointLimitConstraint(body, link, lower, upper) {}
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    const double q = m_bodyA->getJointPos(m_linkA);
+    const double v = m_bodyA->getJointVel(m_linkA);
+    // Slack for what other constraints may add to v during the solve (rad or m).
+    constexpr double kSlack = 0.01;
+    const double reach = 2.0 * std::abs(v) * info.m_timeStep + kSlack;
+    if (q - m_lowerBound > reach && m_upperBound - q > reach) return;
+    btMultiBodyJointLimitConstraint::createConstraintRows(rows, data, info);
+  }
+};
+
 }  // namespace
 
 SimRobot::SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options)
@@ -471,8 +491,8 @@ void SimRobot::Build() {
     const bool limited = joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic;
     if (options_.joint_limits && limited && std::isfinite(joint.lower) &&
         std::isfinite(joint.upper)) {
-      limits_.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
-          multibody_.get(), b - 1, joint.lower, joint.upper));
+      limits_.push_back(std::make_unique<NearLimitConstraint>(multibody_.get(), b - 1,
+                                                               joint.lower, joint.upper));
       dynamics->addMultiBodyConstraint(limits_.back().get());
     }
   }

@@ -17,13 +17,16 @@ function(rehearse_add_test_dir dir label)
     REHEARSE_SHARED_DATA_DIR="${REHEARSE_SHARED_DATA_DIR}"
     REHEARSE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${_target} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+  set(REHEARSE_LAST_TEST_TARGET ${_target} PARENT_SCOPE)
 endfunction()
 
 rehearse_add_test_dir(core/robot unit rehearse_core)
 rehearse_add_test_dir(core/trajectory unit rehearse_core)
 rehearse_add_test_dir(core/safety unit rehearse_core)
 rehearse_add_test_dir(sim sim rehearse_sim)
-rehearse_add_test_dir(apps unit rehearse_core)
+rehearse_add_test_dir(apps unit rehearse_core nlohmann_json::nlohmann_json)
+# The CLI tests run the real binary.
+add_dependencies(${REHEARSE_LAST_TEST_TARGET} rehearse)
 
 if(REHEARSE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

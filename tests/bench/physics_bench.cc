@@ -1,10 +1,16 @@
-// Steps per second of humanoid58 standing on the ground under PD at 240 Hz.
+// Steps per second of humanoid58 standing on the ground under PD at 240 Hz, 50 solver
+// iterations:
+//   (a) all 58 DoF with self-collision,
+//   (b) fingers locked (32 DoF), no self-collision: the fast physics-replay configuration,
+// each with implicit PD (PdMode::kImplicit, kp = effort / 0.05 rad, kd = kp / 20: the robot
+// stands) and with explicit PD torques at the gains StablePdGains allows (the robot cannot hold
+// itself up with those and falls: see pd_gains.h).
 //
 //   physics_bench --benchmark_filter=Humanoid58
 //
 // items_per_second is physics steps per second (240 of them are one simulated second). The
-// counters report the pelvis height after the run and the ground contact count, so a run in
-// which the robot fell is visible.
+// counters give the pelvis height after the run (0.93 m standing) and the number of ground
+// contact points, so a run in which the robot fell is visible.
 
 #include <filesystem>
 #include <memory>
@@ -23,8 +29,10 @@ namespace {
 constexpr double kDt = 1.0 / 240.0;
 // Pelvis height at which the soles of humanoid58 rest on z = 0 at q = 0 (its README).
 constexpr double kStandingPelvisHeight = 0.930;
-// PD bandwidth: ω·dt = 0.5, the explicit-PD stability margin (see StablePdGains).
-constexpr double kPdFrequency = 0.5 / kDt;
+// Implicit PD: the effort limit is reached at this position error.
+constexpr double kSaturationError = 0.05;
+// Explicit PD: as stiff as StablePdGains allows.
+constexpr double kPdFrequency = 1.0 / kDt;
 
 std::string Humanoid58Path() {
   return std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58/humanoid58.urdf";
@@ -34,7 +42,8 @@ bool IsFingerJoint(const std::string& name) {
   return name.rfind("L_", 0) == 0 || name.rfind("R_", 0) == 0;
 }
 
-void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_collision) {
+void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_collision,
+                        PdMode pd_mode) {
   const std::string path = Humanoid58Path();
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(("humanoid58 asset absent: " + path).c_str());
@@ -47,6 +56,7 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   World world(world_options);
   RobotBuildOptions options;
   options.self_collision = self_collision;
+  options.pd_mode = pd_mode;
   const Eigen::VectorXd q0 = model.default_positions();
   if (lock_fingers) {
     for (int k = 0; k < model.num_positions(); ++k) {
@@ -58,8 +68,13 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   Eigen::Isometry3d X_world_pelvis = Eigen::Isometry3d::Identity();
   X_world_pelvis.translation().z() = kStandingPelvisHeight;
   robot.SetState(X_world_pelvis, q0);
-  const PdGains gains = StablePdGains(model, q0, kDt, kPdFrequency);
-  robot.SetPdGains(gains.kp, gains.kd);
+  if (pd_mode == PdMode::kImplicit) {
+    const Eigen::VectorXd kp = model.effort_limits() / kSaturationError;
+    robot.SetPdGains(kp, kp / 20.0);
+  } else {
+    const PdGains gains = StablePdGains(model, q0, kDt, kPdFrequency);
+    robot.SetPdGains(gains.kp, gains.kd);
+  }
   robot.SetPdTargets(q0, Eigen::VectorXd::Zero(model.num_positions()));
 
   for (auto _ : state) {
@@ -77,14 +92,24 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
 }
 
 void BM_Humanoid58AllDofSelfCollision(benchmark::State& state) {
-  StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true);
+  StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true, PdMode::kImplicit);
 }
 void BM_Humanoid58FingersLockedNoSelfCollision(benchmark::State& state) {
-  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false);
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kImplicit);
+}
+void BM_Humanoid58AllDofSelfCollisionExplicitPd(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true,
+                     PdMode::kExplicitTorque);
+}
+void BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false,
+                     PdMode::kExplicitTorque);
 }
 
 BENCHMARK(BM_Humanoid58AllDofSelfCollision)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollision)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58AllDofSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rehearse::sim

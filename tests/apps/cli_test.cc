@@ -1,0 +1,153 @@
+// End-to-end tests of the `rehearse` command line: the binary as a user runs it.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace rehearse::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun Rehearse(const std::string& arguments) {
+  const std::string command =
+      std::string(REHEARSE_BINARY_DIR) + "/bin/rehearse " + arguments + " 2>&1";
+  CliRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+std::string Examples() { return std::string(REHEARSE_ASSET_DIR) + "/motions/examples"; }
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / "cli_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "batch");
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, HelpListsTheCommands) {
+  const CliRun run = Rehearse("--help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_THAT(run.output, HasSubstr("validate"));
+  EXPECT_THAT(run.output, HasSubstr("info"));
+  const CliRun validate_help = Rehearse("validate --help");
+  EXPECT_EQ(validate_help.exit_code, 0);
+  EXPECT_THAT(validate_help.output, HasSubstr("--report"));
+  EXPECT_THAT(validate_help.output, HasSubstr("--jobs"));
+}
+
+TEST_F(CliTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(Rehearse("validate --no-such-flag").exit_code, 2);
+  EXPECT_EQ(Rehearse("").exit_code, 2);
+  const CliRun unknown_check =
+      Rehearse("validate --checks joint_speed " + Examples() + "/wave.csv");
+  EXPECT_EQ(unknown_check.exit_code, 2);
+  EXPECT_THAT(unknown_check.output, HasSubstr("unknown or repeated check 'joint_speed'"));
+}
+
+TEST_F(CliTest, InfoPrintsTheBuiltInHumanoid) {
+  const CliRun run = Rehearse("info");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_THAT(run.output, HasSubstr("degrees of freedom 58"));
+  EXPECT_THAT(run.output, HasSubstr("left_knee_pitch_joint"));
+  EXPECT_THAT(run.output, HasSubstr("R_pinky_intermediate_joint"));
+  EXPECT_THAT(run.output, HasSubstr("loader defaulted 0 limit(s)"));
+}
+
+TEST_F(CliTest, InfoReportsAMalformedUrdfWithTheFile) {
+  const std::string urdf = Write("bad.urdf",
+                                 "<robot name='r'><link name='a'/><joint name='j' "
+                                 "type='revolute'><parent link='a'/><child link='b'/>"
+                                 "<axis xyz='0 0 0'/><limit lower='0' upper='1' effort='1' "
+                                 "velocity='1'/></joint><link name='b'><inertial><mass "
+                                 "value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' "
+                                 "izz='1'/></inertial></link></robot>");
+  const CliRun run = Rehearse("info " + urdf);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("bad.urdf:1: <joint name='j'>: axis must be non-zero"));
+}
+
+TEST_F(CliTest, ABadFileInABatchIsReportedAndTheRestStillRun) {
+  Write("batch/a_still.csv", "time,head_yaw_joint\n0,0\n0.5,0.1\n1.0,0.2\n");
+  Write("batch/b_unknown_joint.csv", "time,head_wobble_joint\n0,0\n1,0\n");
+  Write("batch/c_past_limit.csv", "time,head_yaw_joint\n0,0\n1,0.5\n2,1.5\n3,1.5\n");
+  const std::string report = (dir_ / "report.json").string();
+  const CliRun run =
+      Rehearse("validate --no-progress --checks joint_position,joint_velocity --report " + report +
+               " " + (dir_ / "batch").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("b_unknown_joint.csv:1:2: unknown joint 'head_wobble_joint'"));
+  EXPECT_THAT(run.output, HasSubstr("1 passed, 1 failed, 1 could not be checked"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["motions"].size(), 3u);
+  EXPECT_EQ(json["motions"][0]["verdict"], "pass");
+  EXPECT_EQ(json["motions"][1]["verdict"], "error");
+  EXPECT_EQ(json["motions"][2]["verdict"], "fail");
+  EXPECT_EQ(json["motions"][2]["checks"][0]["violations"][0]["subject"], "head_yaw_joint");
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr(".tmp.")));
+  }
+}
+
+TEST_F(CliTest, IgnoreUnknownJointsLetsTheMotionThrough) {
+  Write("batch/extra.csv", "time,head_yaw_joint,tail_joint\n0,0,0\n1,0.1,0\n");
+  const CliRun run =
+      Rehearse("validate --no-progress --checks joint_position --ignore-unknown-joints " +
+               (dir_ / "batch" / "extra.csv").string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+TEST_F(CliTest, ExitCodeOneWhenAMotionFailsAndNoInputIsBad) {
+  Write("batch/past_limit.csv", "time,head_yaw_joint\n0,0\n1,0.5\n2,1.5\n3,1.5\n");
+  const CliRun run =
+      Rehearse("validate --no-progress --checks joint_position " + (dir_ / "batch").string());
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("joint_position at 2.00 s: head_yaw_joint"));
+}
+
+TEST_F(CliTest, PrintConfigAndBadConfig) {
+  const CliRun print = Rehearse("validate --print-config");
+  EXPECT_EQ(print.exit_code, 0);
+  EXPECT_THAT(print.output, HasSubstr("physics_replay:"));
+  const std::string bad = Write("bad_safety.yaml", "balance:\n  margn: 1\n");
+  const CliRun run = Rehearse("validate --config " + bad + " " + Examples() + "/wave.csv");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("bad_safety.yaml:2: key 'balance.margn': unknown key"));
+  const std::string override_unknown =
+      Write("unknown_joint.yaml", "joint_velocity:\n  overrides: {tail_joint: 2}\n");
+  EXPECT_THAT(Rehearse("validate --config " + override_unknown + " " + Examples()).output,
+              HasSubstr("'tail_joint' is not a moving joint of robot 'humanoid58'"));
+}
+
+}  // namespace
+}  // namespace rehearse::apps
