@@ -6,13 +6,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include <assimp/Importer.hpp>
+#include <BulletCollision/CollisionShapes/btShapeHull.h>
+#include <LinearMath/btConvexHullComputer.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <btBulletDynamicsCommon.h>
-#include <BulletCollision/CollisionShapes/btShapeHull.h>
-#include <LinearMath/btConvexHullComputer.h>
+#include <assimp/Importer.hpp>
 
 namespace rehearse::sim {
 namespace {
@@ -46,7 +46,8 @@ void AppendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_f
 std::vector<Eigen::Vector3d> ComputeHull(const std::string& path, int max_vertices) {
   const TriangleMesh mesh = LoadTriangleMesh(path);
   btConvexHullComputer exact;
-  exact.compute(mesh.vertices.data()->data(), static_cast<int>(sizeof(Eigen::Vector3d)), static_cast<int>(mesh.vertices.size()),
+  exact.compute(mesh.vertices.data()->data(), static_cast<int>(sizeof(Eigen::Vector3d)),
+                static_cast<int>(mesh.vertices.size()),
                 /*shrink=*/0.0, /*shrinkClamp=*/0.0);
   if (exact.vertices.size() < 4) {
     throw std::runtime_error(path + ": mesh is flat or degenerate (its convex hull has " +
@@ -76,8 +77,7 @@ std::vector<Eigen::Vector3d> ComputeHull(const std::string& path, int max_vertic
 
 struct HullCache {
   std::mutex mutex;
-  std::map<std::pair<std::string, int>, std::shared_ptr<const std::vector<Eigen::Vector3d>>>
-      hulls;
+  std::map<std::pair<std::string, int>, std::shared_ptr<const std::vector<Eigen::Vector3d>>> hulls;
   int misses = 0;
 };
 
@@ -91,9 +91,8 @@ HullCache& Cache() {
 TriangleMesh LoadTriangleMesh(const std::string& path) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                  aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw std::runtime_error(path + ": cannot read mesh: " + importer.GetErrorString());
   }

@@ -105,8 +105,9 @@ Eigen::MatrixXd InverseOnMassiveCoordinates(const Eigen::MatrixXd& M,
 // Largest ω·dt for which semi-implicit Euler keeps x'' + 2ζωλ x' + ω²λ x = 0 stable:
 // λx² + 4ζλx < 4 (the damping bound 2ζλx < 2 is always looser).
 double StableOmegaDt(double lambda, double damping_ratio) {
-  return 2.0 * (std::sqrt(damping_ratio * damping_ratio * lambda * lambda + lambda) -
-                damping_ratio * lambda) /
+  return 2.0 *
+         (std::sqrt(damping_ratio * damping_ratio * lambda * lambda + lambda) -
+          damping_ratio * lambda) /
          lambda;
 }
 
@@ -129,11 +130,10 @@ Eigen::VectorXd EffectiveJointInertia(const core::RobotModel& model, const Eigen
 PdGains StablePdGains(const core::RobotModel& model, const Eigen::VectorXd& q, double dt_s,
                       double natural_frequency_rad_s, double damping_ratio,
                       double stability_fraction, bool floating_base) {
-  for (const auto& [name, value] :
-       {std::pair<const char*, double>{"dt_s", dt_s},
-        {"natural_frequency_rad_s", natural_frequency_rad_s},
-        {"damping_ratio", damping_ratio},
-        {"stability_fraction", stability_fraction}}) {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"dt_s", dt_s},
+                                    {"natural_frequency_rad_s", natural_frequency_rad_s},
+                                    {"damping_ratio", damping_ratio},
+                                    {"stability_fraction", stability_fraction}}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
       throw std::invalid_argument(std::string("StablePdGains: ") + name +
                                   ": expected a positive number, found " + std::to_string(value));
@@ -160,7 +160,8 @@ PdGains StablePdGains(const core::RobotModel& model, const Eigen::VectorXd& q, d
     const auto na = static_cast<Eigen::Index>(rows.size());
     Eigen::VectorXd sqrt_m(na);
     for (Eigen::Index i = 0; i < na; ++i) {
-      sqrt_m[i] = 1.0 / std::sqrt(M_inv(rows[static_cast<size_t>(i)], rows[static_cast<size_t>(i)]));
+      sqrt_m[i] =
+          1.0 / std::sqrt(M_inv(rows[static_cast<size_t>(i)], rows[static_cast<size_t>(i)]));
     }
     Eigen::MatrixXd S(na, na);
     for (Eigen::Index i = 0; i < na; ++i) {
@@ -169,13 +170,14 @@ PdGains StablePdGains(const core::RobotModel& model, const Eigen::VectorXd& q, d
                   M_inv(rows[static_cast<size_t>(i)], rows[static_cast<size_t>(j)]);
       }
     }
-    lambda_max = std::max(
-        1.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly)
-                 .eigenvalues()
-                 .maxCoeff());
+    lambda_max =
+        std::max(1.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly)
+                          .eigenvalues()
+                          .maxCoeff());
   }
-  const double omega = std::min(
-      natural_frequency_rad_s, stability_fraction * StableOmegaDt(lambda_max, damping_ratio) / dt_s);
+  const double omega =
+      std::min(natural_frequency_rad_s,
+               stability_fraction * StableOmegaDt(lambda_max, damping_ratio) / dt_s);
   PdGains gains;
   gains.kp = m * (omega * omega);
   gains.kd = m * (2.0 * damping_ratio * omega);

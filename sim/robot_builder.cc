@@ -10,13 +10,13 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+#include <Eigen/Eigenvalues>
 
 #include "sim/mesh_shapes.h"
 
@@ -73,7 +73,7 @@ Eigen::Isometry3d JointMotion(const Joint& joint, double value) {
 // Mass properties gathered in one frame F: mass, first moment and inertia about F's origin.
 struct MassAccumulator {
   double mass = 0.0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // Σ m c
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();    // Σ m c
   Eigen::Matrix3d inertia_origin = Eigen::Matrix3d::Zero();  // about F's origin, F's axes
 
   void Add(const core::Inertial& inertial, const Eigen::Isometry3d& X_F_link) {
@@ -82,9 +82,9 @@ struct MassAccumulator {
     const Eigen::Vector3d c = X_F_link * inertial.p_link_com;
     mass += inertial.mass_kg;
     first_moment += inertial.mass_kg * c;
-    inertia_origin += R * inertial.I_com_link * R.transpose() +
-                      inertial.mass_kg * (c.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                          c * c.transpose());
+    inertia_origin +=
+        R * inertial.I_com_link * R.transpose() +
+        inertial.mass_kg * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   }
 };
 
@@ -166,11 +166,16 @@ class PdConstraint : public btMultiBodyConstraint {
     const double dt = info.m_timeStep;
     const btVector3 zero(0, 0, 0);
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-    const double v = fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero,
-                                             zero, zero, 0.0, info, lower_torque_ * dt,
-                                             upper_torque_ * dt);
+    const double v =
+        fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero, zero, zero, 0.0,
+                                info, lower_torque_ * dt, upper_torque_ * dt);
     row.m_orgConstraint = this;
     row.m_orgDofIndex = 0;
+    // The row acts on one joint of body A; Bullet's motors also name body A as B with a zero
+    // Jacobian, which doubles the row's cost in every solver iteration. No B at all instead.
+    row.m_multiBodyB = nullptr;
+    row.m_solverBodyIdA = -1;
+    row.m_solverBodyIdB = -1;
     if (!(row.m_jacDiagABInv > 0.0)) return;  // a massless joint: Bullet disabled the row
     const double d = 1.0 / row.m_jacDiagABInv;
     const double q = m_bodyA->getJointPos(m_linkA);
@@ -188,7 +193,8 @@ class PdConstraint : public btMultiBodyConstraint {
   static int IslandOf(const btMultiBody* body) {
     if (body->getBaseCollider() != nullptr) return body->getBaseCollider()->getIslandTag();
     for (int i = 0; i < body->getNumLinks(); ++i) {
-      if (body->getLink(i).m_collider != nullptr) return body->getLink(i).m_collider->getIslandTag();
+      if (body->getLink(i).m_collider != nullptr)
+        return body->getLink(i).m_collider->getIslandTag();
     }
     return -1;
   }
@@ -330,8 +336,9 @@ void SimRobot::Build() {
     body.mass_kg = m.mass;
     if (!(m.mass > 0.0)) continue;
     const Eigen::Vector3d com = m.first_moment / m.mass;
-    Eigen::Matrix3d I_com = m.inertia_origin - m.mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                                         com * com.transpose());
+    Eigen::Matrix3d I_com =
+        m.inertia_origin -
+        m.mass * (com.squaredNorm() * Eigen::Matrix3d::Identity() - com * com.transpose());
     I_com = 0.5 * (I_com + I_com.transpose());
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(I_com);
     Eigen::Matrix3d R_anchor_body = eigen.eigenvectors();
@@ -362,7 +369,8 @@ void SimRobot::Build() {
     const Eigen::Isometry3d& X_C_Bc = body.X_anchor_body;
     const Eigen::Matrix3d R_Bp_Bc = X_Bp_J.linear() * X_C_Bc.linear();
     const Eigen::Matrix3d R_Bc_C = X_C_Bc.linear().transpose();
-    const btQuaternion rot_parent_to_this = ToBt(Eigen::Quaterniond(R_Bp_Bc.transpose()).normalized());
+    const btQuaternion rot_parent_to_this =
+        ToBt(Eigen::Quaterniond(R_Bp_Bc.transpose()).normalized());
     const btVector3 parent_com_to_pivot = ToBt(X_Bp_J.translation());
     const btVector3 pivot_to_com = ToBt(R_Bc_C * X_C_Bc.translation());
     const btVector3 axis = ToBt(R_Bc_C * joint.axis.normalized());
@@ -381,7 +389,8 @@ void SimRobot::Build() {
                                 rot_parent_to_this, axis, parent_com_to_pivot, pivot_to_com,
                                 /*disableParentCollision=*/false);
     }
-    multibody_->getLink(bullet_link).m_linkName = links[static_cast<size_t>(body.anchor_link)].name.c_str();
+    multibody_->getLink(bullet_link).m_linkName =
+        links[static_cast<size_t>(body.anchor_link)].name.c_str();
     multibody_->getLink(bullet_link).m_jointName = joint.name.c_str();
   }
   multibody_->setBaseName(links[0].name.c_str());
@@ -431,8 +440,8 @@ void SimRobot::Build() {
     collider->setUserIndex2(kColliderTag);
     // A bolted base is static for the broadphase: it never collides with the ground.
     const bool static_base = b == 0 && options_.fixed_base;
-    const int group = static_base ? int(btBroadphaseProxy::StaticFilter)
-                                  : int(btBroadphaseProxy::DefaultFilter);
+    const int group =
+        static_base ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter);
     const int mask = static_base
                          ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
                          : int(btBroadphaseProxy::AllFilter);
@@ -471,6 +480,22 @@ void SimRobot::Build() {
     }
   }
 
+  // Bullet solves a multibody's constraints (limits, implicit PD) per simulation island, and
+  // islands are made of colliders: a robot without any geometry still needs one. An empty shape
+  // on the base that takes part in no pair.
+  if (colliders_.empty()) {
+    shapes_.push_back(std::make_unique<btEmptyShape>());
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody_.get(), -1);
+    collider->setCollisionShape(shapes_.back().get());
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    collider->setUserPointer(this);
+    collider->setUserIndex(0);
+    collider->setUserIndex2(kColliderTag);
+    multibody_->setBaseCollider(collider.get());
+    bodies_[0].collider = collider.get();
+    colliders_.push_back(std::move(collider));
+    collider_filters.emplace_back(0, 0);
+  }
   {
     btAlignedObjectArray<btQuaternion> world_to_local;
     btAlignedObjectArray<btVector3> local_origin;
@@ -491,8 +516,8 @@ void SimRobot::Build() {
     const bool limited = joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic;
     if (options_.joint_limits && limited && std::isfinite(joint.lower) &&
         std::isfinite(joint.upper)) {
-      limits_.push_back(std::make_unique<NearLimitConstraint>(multibody_.get(), b - 1,
-                                                               joint.lower, joint.upper));
+      limits_.push_back(
+          std::make_unique<NearLimitConstraint>(multibody_.get(), b - 1, joint.lower, joint.upper));
       dynamics->addMultiBodyConstraint(limits_.back().get());
     }
   }
@@ -563,8 +588,8 @@ void SimRobot::BodyPosesWorld(std::vector<Eigen::Isometry3d>* X_world_body) cons
     const auto parent = static_cast<size_t>(multibody_->getParent(i) + 1);
     const auto self = static_cast<size_t>(i + 1);
     world_to_local[self] = multibody_->getParentToLocalRot(i) * world_to_local[parent];
-    origin[self] = origin[parent] + quatRotate(world_to_local[self].inverse(),
-                                               multibody_->getRVector(i));
+    origin[self] =
+        origin[parent] + quatRotate(world_to_local[self].inverse(), multibody_->getRVector(i));
   }
   for (size_t b = 0; b < static_cast<size_t>(num_bodies); ++b) {
     Eigen::Isometry3d& X = (*X_world_body)[b];
@@ -619,8 +644,7 @@ BaseVelocity SimRobot::BaseVelocityWorld() const {
   BaseVelocity velocity;
   if (options_.fixed_base) return velocity;
   const Eigen::Vector3d w = ToEigen(multibody_->getBaseOmega());
-  const Eigen::Vector3d r_com_root =
-      BasePose().translation() - ToEigen(multibody_->getBasePos());
+  const Eigen::Vector3d r_com_root = BasePose().translation() - ToEigen(multibody_->getBasePos());
   velocity.w_world_root = w;
   velocity.v_world_root = ToEigen(multibody_->getBaseVel()) + w.cross(r_com_root);
   return velocity;
@@ -648,7 +672,8 @@ void SimRobot::SetPdGains(const Eigen::VectorXd& kp, const Eigen::VectorXd& kd) 
 void SimRobot::SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& v_ref,
                             const Eigen::VectorXd* tau_ff) {
   const Eigen::Index nq = model_.num_positions();
-  Require(q_ref.size() == nq && v_ref.size() == nq, "SetPdTargets: q_ref and v_ref have the wrong size");
+  Require(q_ref.size() == nq && v_ref.size() == nq,
+          "SetPdTargets: q_ref and v_ref have the wrong size");
   Require(tau_ff == nullptr || tau_ff->size() == nq, "SetPdTargets: tau_ff has the wrong size");
   q_ref_ = q_ref;
   v_ref_ = v_ref;
@@ -676,8 +701,8 @@ void SimRobot::ApplyPd() {
     const int b = body_of_q_[k];
     if (b < 0) continue;
     const auto i = static_cast<Eigen::Index>(k);
-    const double limit = effort_limits_[i] > 0.0 ? effort_limits_[i]
-                                                 : std::numeric_limits<double>::infinity();
+    const double limit =
+        effort_limits_[i] > 0.0 ? effort_limits_[i] : std::numeric_limits<double>::infinity();
     if (implicit) {
       // The feed-forward part is explicit; the PD part gets what is left of the effort.
       const double ff = std::clamp(tau_ff_[i], -limit, limit);
@@ -778,8 +803,10 @@ std::vector<Contact> SimRobot::QueryContacts(double max_distance_m) {
     const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
     const btCollisionObject* object0 = manifold->getBody0();
     const btCollisionObject* object1 = manifold->getBody1();
-    const bool ours0 = object0->getUserIndex2() == kColliderTag && object0->getUserPointer() == this;
-    const bool ours1 = object1->getUserIndex2() == kColliderTag && object1->getUserPointer() == this;
+    const bool ours0 =
+        object0->getUserIndex2() == kColliderTag && object0->getUserPointer() == this;
+    const bool ours1 =
+        object1->getUserIndex2() == kColliderTag && object1->getUserPointer() == this;
     if (!ours0 && !ours1) continue;
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& point = manifold->getContactPoint(p);
@@ -842,8 +869,10 @@ std::vector<Contact> SimRobot::GroundContacts(double max_distance_m) const {
                              : LinkOfShape(object1->getUserIndex(), point.m_index1);
       contact.link_b = kEnvironment;
       contact.distance_m = point.getDistance();
-      contact.p_world_a = ToEigen(ours0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
-      contact.p_world_b = ToEigen(ours0 ? point.getPositionWorldOnB() : point.getPositionWorldOnA());
+      contact.p_world_a =
+          ToEigen(ours0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+      contact.p_world_b =
+          ToEigen(ours0 ? point.getPositionWorldOnB() : point.getPositionWorldOnA());
       contact.normal_world = ToEigen(point.m_normalWorldOnB) * (ours0 ? 1.0 : -1.0);
       contact.normal_force_n = force;
       contact.num_points = 1;

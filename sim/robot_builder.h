@@ -45,7 +45,9 @@ enum class PdMode {
 
 /// How AddRobot turns a RobotModel into a Bullet multibody.
 struct RobotBuildOptions {
-  /// Bolt the root link to the world (true) or give the robot a free-floating base.
+  /// Bolt the root link to the world (true) or give the robot a free-floating base. A bolted
+  /// root is static for the broadphase: it never collides with (or reports contact with) the
+  /// ground.
   bool fixed_base = false;
   /// Fixed joints (and locked joints) merge their child link into the parent body: masses,
   /// inertias and colliders combined into one Bullet body (fewer bodies, faster). When false
@@ -190,10 +192,11 @@ class SimRobot {
 
   /// Contacts of this robot at the current poses without stepping: runs
   /// World::DetectCollisions() (which clears cached contact points first) and returns one entry
-  /// per touching pair (self pairs once, with link_a < link_b; environment pairs with link_b =
-  /// kEnvironment), keeping only points with distance < max_distance_m, sorted by (link_a,
-  /// link_b). Bullet only reports points closer than its contact breaking threshold (about
-  /// 0.02 m), so max_distance_m above that finds nothing more.
+  /// per touching pair (self pairs once, with link_a < link_b; pairs with the ground, and with
+  /// any other robot, with link_b = kEnvironment), keeping only points with distance <
+  /// max_distance_m, sorted by (link_a, link_b). Pairs the self-collision filter skips are never
+  /// reported. Bullet only reports points closer than its contact breaking threshold (0.02 m),
+  /// so max_distance_m above that finds nothing more.
   std::vector<Contact> QueryContacts(double max_distance_m = 0.0);
 
   /// Contact points of this robot with the ground (and other non-robot objects) from the last

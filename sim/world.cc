@@ -5,10 +5,10 @@
 #include <string>
 #include <utility>
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include "sim/robot_builder.h"
 
@@ -46,8 +46,9 @@ struct RobotOverlapFilter : public btOverlapFilterCallback {
 
 World::World(const WorldOptions& options) : options_(options) {
   if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
-    throw std::invalid_argument("WorldOptions.dt_s: expected a positive time step in seconds, found " +
-                                std::to_string(options_.dt_s));
+    throw std::invalid_argument(
+        "WorldOptions.dt_s: expected a positive time step in seconds, found " +
+        std::to_string(options_.dt_s));
   }
   if (options_.solver_iterations < 1) {
     throw std::invalid_argument("WorldOptions.solver_iterations: expected at least 1, found " +
@@ -61,16 +62,17 @@ World::World(const WorldOptions& options) : options_(options) {
   // One contact breaking threshold for every pair (gContactBreakingThreshold, 0.02 m) instead
   // of one scaled by shape size (about 3 mm for a 0.2 m box, less for a finger): kinematic
   // queries then see near misses up to 2 cm whatever the shapes.
-  dispatcher_->setDispatcherFlags(dispatcher_->getDispatcherFlags() &
-                                  ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
+  dispatcher_->setDispatcherFlags(
+      dispatcher_->getDispatcherFlags() &
+      ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   dynamics_world_ = std::make_unique<btMultiBodyDynamicsWorld>(
       dispatcher_.get(), broadphase_.get(), solver_.get(), collision_configuration_.get());
   overlap_filter_ = std::make_unique<RobotOverlapFilter>();
   dynamics_world_->getPairCache()->setOverlapFilterCallback(overlap_filter_.get());
-  dynamics_world_->setGravity(
-      btVector3(options_.gravity_world.x(), options_.gravity_world.y(), options_.gravity_world.z()));
+  dynamics_world_->setGravity(btVector3(options_.gravity_world.x(), options_.gravity_world.y(),
+                                        options_.gravity_world.z()));
   dynamics_world_->getSolverInfo().m_numIterations = options_.solver_iterations;
   dynamics_world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
 

@@ -43,11 +43,11 @@ struct WorldOptions {
 };
 
 /// Outcome of one physics step (control path: never throws).
-enum class [[nodiscard]] StepStatus {
-  kOk,
-  /// Some robot's state holds NaN or Inf after the step (the simulation blew up, typically
-  /// from gains too stiff for dt or a degenerate model). The world keeps stepping garbage.
-  kNonFiniteState,
+enum class [[nodiscard]] StepStatus{
+    kOk,
+    /// Some robot's state holds NaN or Inf after the step (the simulation blew up, typically
+    /// from gains too stiff for dt or a degenerate model). The world keeps stepping garbage.
+    kNonFiniteState,
 };
 
 /// A Bullet Featherstone world: broadphase (btDbvtBroadphase), dispatcher, multibody constraint
@@ -58,6 +58,9 @@ enum class [[nodiscard]] StepStatus {
 ///
 /// Collision filtering is ours (see RobotBuildOptions): an overlap filter on the pair cache
 /// rejects robot link pairs that may not collide before Bullet builds any contact for them.
+/// Every pair keeps contact points up to 0.02 m apart (Bullet's gContactBreakingThreshold,
+/// instead of its default threshold scaled by shape size), and convex–plane pairs get several
+/// points in one pass, so a kinematic query sees a foot's corners at once.
 ///
 /// Not copyable or movable: robots and Bullet objects hold pointers into it.
 class World {
@@ -69,9 +72,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Advances the simulation by dt_s: applies every robot's PD torques from its current state,
-  /// then calls `stepSimulation(dt_s, 0)` (one step, no substeps). Joint torques are cleared by
-  /// Bullet afterwards.
+  /// Advances the simulation by dt_s: applies every robot's PD control (explicit torques from
+  /// the current state, or the implicit PD constraints; see PdMode), then calls
+  /// `stepSimulation(dt_s, 0)` (one step, no substeps). Bullet clears joint torques and base
+  /// forces added before the call afterwards.
   StepStatus Step();
 
   /// Runs Bullet's collision detection at the current poses without advancing time

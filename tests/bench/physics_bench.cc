@@ -84,7 +84,8 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
     }
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["dof"] = static_cast<double>(model.num_positions() - static_cast<int>(options.locked_joints.size()));
+  state.counters["dof"] =
+      static_cast<double>(model.num_positions() - static_cast<int>(options.locked_joints.size()));
   state.counters["bodies"] = robot.num_bodies();
   state.counters["pelvis_z_m"] = robot.BasePose().translation().z();
   state.counters["ground_points"] = static_cast<double>(robot.GroundContacts().size());

@@ -17,8 +17,9 @@ namespace {
 // small sphere far away from everything, which makes lower and upper non-neighbours.
 std::string ChainUrdf(bool spacer_geometry) {
   const std::string spacer_collision =
-      spacer_geometry ? R"(<collision><origin xyz="0.5 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>)"
-                      : "";
+      spacer_geometry
+          ? R"(<collision><origin xyz="0.5 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>)"
+          : "";
   return R"(<?xml version="1.0"?>
 <robot name="chain">
   <link name="lower">
@@ -31,7 +32,8 @@ std::string ChainUrdf(bool spacer_geometry) {
   </joint>
   <link name="spacer">
     <inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial>
-    )" + spacer_collision + R"(
+    )" + spacer_collision +
+         R"(
   </link>
   <joint name="j2" type="revolute">
     <origin xyz="0 0 0"/><parent link="spacer"/><child link="upper"/><axis xyz="0 1 0"/>

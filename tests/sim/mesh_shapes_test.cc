@@ -54,8 +54,8 @@ TEST(MeshShapesTest, MissingFileNamesTheFile) {
 }
 
 TEST(MeshShapesTest, LargeStlHullIsSimplifiedInsideTheMesh) {
-  const std::filesystem::path path = std::filesystem::path(REHEARSE_SHARED_DATA_DIR) /
-                                     "robots/unitree_h1/meshes/torso_link.STL";
+  const std::filesystem::path path =
+      std::filesystem::path(REHEARSE_SHARED_DATA_DIR) / "robots/unitree_h1/meshes/torso_link.STL";
   if (!std::filesystem::exists(path)) {
     GTEST_SKIP() << path << " absent (third-party data in REHEARSE_SHARED_DATA_DIR)";
   }

@@ -3,9 +3,9 @@
 #include <random>
 #include <string>
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
 #include "core/robot/kinematics.h"
@@ -61,8 +61,7 @@ void ExpectBulletMatchesCoreKinematics(const core::RobotModel& model,
       const std::string& name = model.links()[l].name;
       EXPECT_LT((X_world_link[l].translation() - expected[l].translation()).norm(), kFkTolerance)
           << name;
-      EXPECT_LT(AngleBetween(X_world_link[l].linear(), expected[l].linear()), kFkTolerance)
-          << name;
+      EXPECT_LT(AngleBetween(X_world_link[l].linear(), expected[l].linear()), kFkTolerance) << name;
     }
     EXPECT_LT((robot.JointPositions() - q).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_TRUE(robot.BasePose().isApprox(X_world_root, 1e-12));
@@ -138,7 +137,8 @@ void ExpectBulletMassPropertiesMatch(const core::RobotModel& model,
       for (int j = 0; j < 3; ++j) R(i, j) = R_bt[i][j];
     }
     const Eigen::Vector3d I_diag(principal.x(), principal.y(), principal.z());
-    add(m, Eigen::Vector3d(origin.x(), origin.y(), origin.z()), R * I_diag.asDiagonal() * R.transpose());
+    add(m, Eigen::Vector3d(origin.x(), origin.y(), origin.z()),
+        R * I_diag.asDiagonal() * R.transpose());
   }
   EXPECT_NEAR(mass, urdf_mass, 1e-12);
   EXPECT_LT((first / mass - urdf_com).norm(), 1e-12);
