@@ -16,9 +16,6 @@
 namespace rehearse::sim {
 namespace {
 
-// Largest ω·dt allowed for a joint's own oscillator; symplectic Euler is stable below 2.
-constexpr double kOmegaDt = 1.0;
-
 // The motion's command at time t: linear interpolation of q and of the base pose, with the
 // segment's finite-difference velocities.
 struct Command {
@@ -103,48 +100,6 @@ std::vector<std::string> FingerJoints(const core::RobotModel& model) {
   return fingers;
 }
 
-void PdGainsForReplay(const core::RobotModel& model, const Eigen::VectorXd& q,
-                      const core::SafetyConfig::PhysicsReplay& params,
-                      const std::vector<int>& foot_links, Eigen::VectorXd* kp,
-                      Eigen::VectorXd* kd) {
-  const double dt = 1.0 / params.rate_hz;
-  const std::vector<Eigen::Isometry3d> X_world_link =
-      core::ForwardKinematics(model, Eigen::Isometry3d::Identity(), q);
-  kp->resize(model.num_positions());
-  kd->resize(model.num_positions());
-  for (int k = 0; k < model.num_positions(); ++k) {
-    const core::Joint& joint = model.joint(model.joint_of_q(k));
-    const Eigen::Isometry3d& X_world_joint = X_world_link[static_cast<size_t>(joint.child_link)];
-    const Eigen::Vector3d axis = X_world_joint.linear() * joint.axis;
-    const Eigen::Vector3d origin = X_world_joint.translation();
-    // A joint between the root and a foot carries the rest of the robot when that foot stands
-    // on the floor; any other joint moves its subtree.
-    bool supports = false;
-    for (int foot : foot_links) supports = supports || model.IsAncestor(joint.child_link, foot);
-    double inertia = 0.0;
-    for (size_t l = 0; l < model.links().size(); ++l) {
-      const bool in_subtree = model.IsAncestor(joint.child_link, static_cast<int>(l));
-      if (in_subtree == supports) continue;
-      const core::Inertial& in = model.links()[l].inertial;
-      if (joint.type == core::JointType::kPrismatic) {
-        inertia += in.mass_kg;
-        continue;
-      }
-      const Eigen::Matrix3d R = X_world_link[l].linear();
-      const Eigen::Vector3d r = X_world_link[l] * in.p_link_com - origin;
-      const Eigen::Vector3d r_perp = r - r.dot(axis) * axis;
-      inertia +=
-          axis.dot(R * in.I_com_link * R.transpose() * axis) + in.mass_kg * r_perp.squaredNorm();
-    }
-    inertia = std::max(inertia, 1e-9);
-    const double kp_wanted = params.stiffness_per_effort * joint.effort_limit;
-    const double kp_stable = inertia * std::pow(kOmegaDt / dt, 2);
-    (*kp)[k] = std::min(kp_wanted, kp_stable);
-    const double kd_wanted = params.damping_ratio * 2.0 * std::sqrt((*kp)[k] * inertia);
-    (*kd)[k] = std::min(kd_wanted, 0.5 * inertia / dt);
-  }
-}
-
 PhysicsReplayCheck::PhysicsReplayCheck(core::SafetyConfig::PhysicsReplay params,
                                        std::vector<std::string> foot_links)
     : params_(params), foot_links_(std::move(foot_links)) {}
@@ -165,6 +120,10 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   build.fixed_base = false;
   build.self_collision = false;  // the self_collision check covers it, kinematically
   build.joint_limits = false;    // the joint_position check covers limits; here: dynamics
+  // Explicit PD torques stiff enough to hold 55 kg on two ankles diverge on the light links
+  // (fingers, the small links between hip joints) at this step; the same PD law solved inside
+  // the constraint solver is unconditionally stable.
+  build.pd_mode = PdMode::kImplicit;
   std::vector<bool> tracked(static_cast<size_t>(model.num_positions()), true);
   if (params_.lock_fingers) {
     for (const std::string& finger : FingerJoints(model)) {
@@ -175,10 +134,20 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   }
   SimRobot& robot = AddRobot(world, model, build);
   const Eigen::VectorXd q0 = motion.q.row(0).transpose();
-  Eigen::VectorXd kp, kd;
-  PdGainsForReplay(model, q0, params_, feet, &kp, &kd);
-  robot.SetPdGains(kp, kd);
-  robot.SetState(bases.front(), q0);
+  const Eigen::VectorXd kp = params_.stiffness_per_effort * model.effort_limits();
+  robot.SetPdGains(kp, params_.damping_s * kp);
+  // A commanded pose that starts inside the floor would be thrown out of it by the contact
+  // solver: start lifted just clear of the floor instead and let the replay settle it.
+  Eigen::Isometry3d X_start = bases.front();
+  {
+    const std::vector<Eigen::Isometry3d> X_world_link = core::ForwardKinematics(model, X_start, q0);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (size_t l = 0; l < X_world_link.size(); ++l) {
+      lowest = std::min(lowest, hulls.LowestZ(static_cast<int>(l), X_world_link[l]));
+    }
+    if (std::isfinite(lowest) && lowest < 0.0) X_start.translation().z() -= lowest;
+  }
+  robot.SetState(X_start, q0);
 
   std::vector<bool> is_foot(model.links().size(), false);
   for (int link : feet) is_foot[static_cast<size_t>(link)] = true;

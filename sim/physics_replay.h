@@ -24,9 +24,8 @@ namespace rehearse::sim {
 /// (figures `max_assist_force_n`, `max_assist_torque_nm`) instead of calling every step a
 /// fall. Effort saturation is reported per joint in the notes; it does not fail by itself.
 ///
-/// Gains: kp = stiffness_per_effort · effort limit, kd = damping_ratio · 2·sqrt(kp · I), with
-/// I the inertia the joint moves (its subtree about its axis at the first frame), both capped
-/// so the explicit PD stays stable at the chosen step (see PdGainsForReplay).
+/// Gains: kp = stiffness_per_effort · effort limit (N·m/rad), kd = damping_s · kp, solved
+/// implicitly (sim::PdMode::kImplicit) with the torque clamped at the effort limit.
 class PhysicsReplayCheck final : public core::Check {
  public:
   PhysicsReplayCheck(core::SafetyConfig::PhysicsReplay params, std::vector<std::string> foot_links);
@@ -38,15 +37,6 @@ class PhysicsReplayCheck final : public core::Check {
   core::SafetyConfig::PhysicsReplay params_;
   std::vector<std::string> foot_links_;
 };
-
-/// PD gains for the replay of `model` at configuration q: per coordinate, kp and kd as
-/// documented on PhysicsReplayCheck, with kp ≤ I·(0.25/dt)² and kd ≤ 0.5·I/dt so that the
-/// per-joint oscillator of the explicit integration stays well inside its stability region.
-/// I is the inertia the joint moves about its axis: its subtree, except for joints between
-/// the root and a link of `foot_links`, which carry the rest of the robot when standing.
-void PdGainsForReplay(const core::RobotModel& model, const Eigen::VectorXd& q,
-                      const core::SafetyConfig::PhysicsReplay& params,
-                      const std::vector<int>& foot_links, Eigen::VectorXd* kp, Eigen::VectorXd* kd);
 
 /// Names of the hand joints locked by `lock_fingers`: those starting with "L_" or "R_".
 std::vector<std::string> FingerJoints(const core::RobotModel& model);

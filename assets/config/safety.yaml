@@ -30,9 +30,9 @@ balance:
 
 physics_replay:
   rate_hz: 240.0                # fixed time step of 1/240 s
-  solver_iterations: 20
-  stiffness_per_effort: 10.0    # kp = this * effort limit (N*m/rad per N*m)
-  damping_ratio: 1.0
+  solver_iterations: 50         # fewer lets the implicit PD of the ankles sag
+  stiffness_per_effort: 20.0    # kp = this * effort limit: the limit is reached at 0.05 rad error
+  damping_s: 0.05               # kd = this * kp
   settle_s: 0.5                 # hold the first frame this long before playing
   max_pelvis_drop_m: 0.25       # fall: pelvis this far below its commanded height
   max_tilt_rad: 0.7             # fall: torso tilted this far from upright
@@ -40,6 +40,6 @@ physics_replay:
   max_tracking_error_rad: 0.35  # any joint further than this from its command fails
   lock_fingers: true            # hand joints (L_*, R_*) rigid during the replay
   assist_linear_stiffness: 20000.0  # soft base constraint for motions with a base trajectory
-  assist_linear_damping: 2000.0
-  assist_angular_stiffness: 5000.0
-  assist_angular_damping: 500.0
+  assist_linear_damping: 1000.0     # explicit: more than about root mass / time step diverges
+  assist_angular_stiffness: 2000.0
+  assist_angular_damping: 40.0      # ... and root inertia / time step here

@@ -42,7 +42,7 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, Field>>>> 
        {{"rate_hz", &pr.rate_hz},
         {"solver_iterations", &pr.solver_iterations},
         {"stiffness_per_effort", &pr.stiffness_per_effort},
-        {"damping_ratio", &pr.damping_ratio},
+        {"damping_s", &pr.damping_s},
         {"settle_s", &pr.settle_s},
         {"max_pelvis_drop_m", &pr.max_pelvis_drop_m},
         {"max_tilt_rad", &pr.max_tilt_rad},

@@ -56,11 +56,11 @@ struct SafetyConfig {
   struct PhysicsReplay {
     /// Physics rate (Hz; the fixed time step is its inverse) and constraint-solver iterations.
     double rate_hz = 240.0;
-    int solver_iterations = 20;
-    /// PD gains: kp_i = stiffness_per_effort · effort_limit_i, kd_i = damping_ratio ·
-    /// 2·sqrt(kp_i · reflected inertia), see sim/physics_replay.h.
-    double stiffness_per_effort = 10.0;
-    double damping_ratio = 1.0;
+    int solver_iterations = 50;
+    /// PD gains: kp_i = stiffness_per_effort · effort_limit_i (1/rad: the effort limit is
+    /// reached at 1/stiffness_per_effort rad of error), kd_i = damping_s · kp_i.
+    double stiffness_per_effort = 20.0;
+    double damping_s = 0.05;
     /// Hold the first frame this long before the motion starts, to settle contacts (s).
     double settle_s = 0.5;
     /// A fall: pelvis dropping more than this below its commanded height (m) ...
@@ -75,10 +75,12 @@ struct SafetyConfig {
     /// cost a third of the simulation.
     bool lock_fingers = true;
     /// Soft base constraint for motions that carry a base trajectory (N/m, N·s/m, N·m/rad).
+    /// The wrench is explicit: damping above about (root link mass or inertia) / time step
+    /// diverges, hence the small angular damping.
     double assist_linear_stiffness = 20000.0;
-    double assist_linear_damping = 2000.0;
-    double assist_angular_stiffness = 5000.0;
-    double assist_angular_damping = 500.0;
+    double assist_linear_damping = 1000.0;
+    double assist_angular_stiffness = 2000.0;
+    double assist_angular_damping = 40.0;
   } physics_replay;
 };
 

@@ -5,8 +5,9 @@
 
 Each clip is a CSV (`time,<joint>,...`, radians) at 30 fps. Joints a clip leaves out hold their
 default (0, or the nearest limit). One clip passes every check; each other clip is built to trip
-exactly one check of `rehearse validate` (its name says which). The expected verdicts are listed
-in README.md beside this file and asserted by tests/apps/validate_test.cc.
+exactly one check of `rehearse validate`, except lean_topples.csv, whose imbalance makes it fall
+in the physics replay too. The expected verdicts are listed in README.md beside this file and
+asserted by tests/apps/examples_test.cc.
 """
 import math
 import os
@@ -54,7 +55,7 @@ STANDING_PELVIS_Z = 0.93
 def wave(t):
     """Passes everything: the right arm rises to the side and waves, the head follows."""
     up = smooth(t, 0.0, 1.0) * (1 - smooth(t, 4.0, 5.0))
-    waving = math.sin(2 * math.pi * 1.2 * (t - 1.0)) if 1.0 < t < 4.0 else 0.0
+    waving = math.sin(2 * math.pi * 1.2 * (t - 1.0)) * bump(t, 1.0, 4.0)
     return {
         "right_shoulder_roll_joint": -1.3 * up,
         "right_shoulder_yaw_joint": 0.3 * up,
@@ -84,24 +85,40 @@ def arm_through_torso(t):
     }
 
 
-def lean_too_far(t):
-    """balance: the torso leans forward past the toes for a moment and comes back; too brief to
-    topple in the physics replay, but not quasi-statically balanced."""
-    s = bump(t, 0.5, 2.5)
+def lean_topples(t):
+    """balance and physics_replay: the torso leans forward until the centre of mass passes the
+    toes; the robot falls over in the replay, as the quasi-static check predicts."""
+    s = bump(t, 0.5, 1.5)
     return {
-        "waist_pitch_joint": 1.1 * s,
+        "waist_pitch_joint": 1.0 * s,
         "left_shoulder_pitch_joint": -1.5 * s, "right_shoulder_pitch_joint": -1.5 * s,
     }
 
 
-def fast_swing(t):
-    """joint_velocity: both arms swing at 2.1 Hz, peaking above the 10 rad/s shoulder limit
-    while staying under the acceleration limit."""
-    s = smooth(t, 0.0, 0.5) * (1 - smooth(t, 2.5, 3.0))
-    w = 2 * math.pi * 2.1
+def lift_foot(t):
+    """balance: the left foot lifts off the floor while the base follows its own trajectory (a
+    gait controller's job on the real robot, so the physics replay assists the base and
+    passes), but the centre of mass stays between the feet, outside the right foot alone."""
+    s = bump(t, 0.0, 3.0)
     return {
-        "left_shoulder_pitch_joint": 0.8 * s * math.sin(w * t),
-        "right_shoulder_pitch_joint": -0.8 * s * math.sin(w * t),
+        "left_hip_pitch_joint": -0.4 * s,
+        "left_knee_pitch_joint": 0.8 * s,
+        "left_ankle_pitch_joint": -0.4 * s,
+    }
+
+
+def standing_base(t):
+    return (0.0, 0.0, STANDING_PELVIS_Z, 1.0, 0.0, 0.0, 0.0)
+
+
+def fast_swing(t):
+    """joint_velocity: both arms swing ±1.5 rad at 1.1 Hz, peaking at 10.4 rad/s against the
+    10 rad/s shoulder limit while staying far under the acceleration limit."""
+    s = smooth(t, 0.0, 0.5) * (1 - smooth(t, 2.5, 3.0))
+    w = 2 * math.pi * 1.1
+    return {
+        "left_shoulder_pitch_joint": 1.5 * s * math.sin(w * t),
+        "right_shoulder_pitch_joint": -1.5 * s * math.sin(w * t),
     }
 
 
@@ -139,7 +156,8 @@ if __name__ == "__main__":
     write("wave.csv", 5.0, wave)
     write("squat.csv", 5.0, squat)
     write("arm_through_torso.csv", 4.0, arm_through_torso)
-    write("lean_too_far.csv", 3.0, lean_too_far)
+    write("lean_topples.csv", 3.0, lean_topples)
+    write("lift_foot.csv", 3.0, lift_foot, base=standing_base)
     write("fast_swing.csv", 3.0, fast_swing)
     write("elbow_jitter.csv", 3.0, elbow_jitter)
     write("head_past_limit.csv", 4.0, head_past_limit)
