@@ -129,6 +129,7 @@ int RunValidate(const ValidateArgs& args) {
     progress = [](int done, int total, const core::MotionReport& m) {
       DrawProgress(done, total, m.path);
     };
+    DrawProgress(0, static_cast<int>(files.size()), "");
   }
   const core::BatchReport report = core::RunBatch(files, model, gate, bind, jobs, progress);
 

@@ -42,7 +42,9 @@ std::string Examples() { return std::string(REHEARSE_ASSET_DIR) + "/motions/exam
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "cli_test";
+    // One folder per test: CTest runs tests of this fixture in parallel processes.
+    dir_ = fs::path(::testing::TempDir()) / "cli_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "batch");
   }

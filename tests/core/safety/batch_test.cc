@@ -19,7 +19,9 @@ using ::testing::HasSubstr;
 class BatchTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "batch_test";
+    // One folder per test: CTest runs tests of this fixture in parallel processes.
+    dir_ = fs::path(::testing::TempDir()) / "batch_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "sub");
     // Within limits; past the hinge limit; malformed; in a subfolder, too fast.
