@@ -1,6 +1,7 @@
 #include "sim/physics_replay.h"
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 
 #include <gmock/gmock.h>
@@ -130,6 +131,24 @@ TEST(PhysicsReplayTest, IsDeterministic) {
   const core::CheckOutcome b = Replay(motion);
   EXPECT_EQ(a.figures, b.figures);
   EXPECT_EQ(a.passed, b.passed);
+}
+
+TEST(PhysicsReplayTest, AVendorRobotStandsThroughTheWholeGate) {
+  const std::string shared = REHEARSE_SHARED_DATA_DIR;
+  const std::string urdf = shared + "/robots/unitree_h1/urdf/h1.urdf";
+  if (!std::filesystem::exists(urdf)) GTEST_SKIP() << "third-party data absent: " << urdf;
+  core::UrdfLoadOptions options;
+  options.packages["h1_description"] = shared + "/robots/unitree_h1";
+  const auto h1 = core::LoadRobotModel(urdf, options).model;
+  core::BoundTrajectory motion;
+  motion.q.setZero(61, h1->num_positions());
+  for (int f = 0; f < 61; ++f) {
+    motion.times_s.push_back(f / 30.0);
+    motion.q(f, h1->FindPosition("left_shoulder_pitch_joint")) = -0.5 * Ramp(f / 30.0, 0.0, 2.0);
+  }
+  const core::CheckOutcome outcome = PhysicsReplayCheck({}, {}).Run({*h1, motion});
+  EXPECT_TRUE(outcome.passed) << (outcome.violations.empty() ? "" : outcome.violations[0].what);
+  EXPECT_EQ(outcome.figures.at("sim_steps"), 2.0 * 240);
 }
 
 TEST(PhysicsReplayTest, FingerJointsAreTheHandJoints) {
