@@ -115,6 +115,7 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   WorldOptions world_options;
   world_options.dt_s = 1.0 / params_.rate_hz;
   world_options.solver_iterations = params_.solver_iterations;
+  world_options.warm_start_contacts = true;
   World world(world_options);
   RobotBuildOptions build;
   build.fixed_base = false;
@@ -124,6 +125,9 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   // (fingers, the small links between hip joints) at this step; the same PD law solved inside
   // the constraint solver is unconditionally stable.
   build.pd_mode = PdMode::kImplicit;
+  // Each step starts from the previous step's PD torque, so 20 solver iterations converge
+  // better than 50 cold ones (sim/robot_builder.h).
+  build.warm_start_implicit_pd = true;
   std::vector<bool> tracked(static_cast<size_t>(model.num_positions()), true);
   if (params_.lock_fingers) {
     for (const std::string& finger : FingerJoints(model)) {

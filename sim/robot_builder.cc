@@ -126,20 +126,27 @@ std::unique_ptr<btCollisionShape> MakeShape(const Geometry& geometry, const Link
 // γ = kp dt + kd, b = (kp (q_ref − q) + kd v_ref) / γ and compliance c = 1 / (dt γ). Bullet's
 // PGS row update is Δλ = rhs − λ·cfm − (J Δv)·jacDiagABInv, hence jacDiagABInv = 1 / (d + c),
 // rhs = (b − J v) jacDiagABInv and cfm = c jacDiagABInv, with d = J M⁻¹ Jᵀ.
+//
+// Warm start: a torque τ_w already applied explicitly this step (the last step's PD torque) is
+// part of the PD impulse, λ_total = λ + τ_w dt, so the row solves only the correction λ:
+// J v⁺ = b − c τ_w dt − c λ, with v (read after Bullet integrated τ_w) and bounds shifted by
+// τ_w. PGS then starts from last step's answer instead of from zero.
 class PdConstraint : public btMultiBodyConstraint {
  public:
   PdConstraint(btMultiBody* body, int link)
-      : btMultiBodyConstraint(body, body, link, body->getLink(link).m_parent, 1, false,
+      : btMultiBodyConstraint(body, /*bodyB=*/nullptr, link, body->getLink(link).m_parent, 1, false,
                               MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {}
 
+  // Bounds are on the row's own torque (N·m), i.e. net of explicit_torque.
   void Set(double kp, double kd, double q_ref, double v_ref, double lower_torque,
-           double upper_torque) {
+           double upper_torque, double explicit_torque) {
     kp_ = kp;
     kd_ = kd;
     q_ref_ = q_ref;
     v_ref_ = v_ref;
     lower_torque_ = lower_torque;
     upper_torque_ = upper_torque;
+    explicit_torque_ = explicit_torque;
     enabled_ = true;
   }
   void Disable() {
@@ -153,9 +160,10 @@ class PdConstraint : public btMultiBodyConstraint {
     m_numDofsFinalized = m_jacSizeBoth;
   }
 
-  // Every collider of a multibody lands in one island; any of them names it.
+  // Every collider of a multibody lands in one island; any of them names it. There is no body
+  // B (the row acts on one joint of A), so B's island is A's.
   int getIslandIdA() const override { return IslandOf(m_bodyA); }
-  int getIslandIdB() const override { return IslandOf(m_bodyB); }
+  int getIslandIdB() const override { return IslandOf(m_bodyA); }
 
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {
@@ -164,23 +172,68 @@ class PdConstraint : public btMultiBodyConstraint {
     const double gamma = kp_ * info.m_timeStep + kd_;
     if (!enabled_ || !(gamma > 0.0)) return;
     const double dt = info.m_timeStep;
-    const btVector3 zero(0, 0, 0);
+    // The row is filled here rather than by fillMultiBodyConstraint: the row acts on one joint
+    // of body A only, and Bullet's joint motors name body A as body B too, with a zero Jacobian,
+    // which costs a second articulated-body response per row and a second dot product per row
+    // in every solver iteration (fillMultiBodyConstraint reads a rigid solver body for a null
+    // B, so it cannot be told "no B" either).
+    const int ndof = m_bodyA->getNumDofs() + 6;
+    const int dof = 6 + m_bodyA->getLink(m_linkA).m_dofOffset;
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-    const double v =
-        fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero, zero, zero, 0.0,
-                                info, lower_torque_ * dt, upper_torque_ * dt);
-    row.m_orgConstraint = this;
-    row.m_orgDofIndex = 0;
-    // The row acts on one joint of body A; Bullet's motors also name body A as B with a zero
-    // Jacobian, which doubles the row's cost in every solver iteration. No B at all instead.
+    row = btMultiBodySolverConstraint();
+    row.m_multiBodyA = m_bodyA;
+    row.m_linkA = m_linkA;
     row.m_multiBodyB = nullptr;
+    row.m_linkB = m_linkB;
     row.m_solverBodyIdA = -1;
     row.m_solverBodyIdB = -1;
+    row.m_deltaVelAindex = m_bodyA->getCompanionId();
+    if (row.m_deltaVelAindex < 0) {
+      row.m_deltaVelAindex = data.m_deltaVelocities.size();
+      m_bodyA->setCompanionId(row.m_deltaVelAindex);
+      data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+    }
+    row.m_deltaVelBindex = -1;
+    row.m_jacBindex = -1;
+    row.m_jacAindex = data.m_jacobians.size();
+    data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+    data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    btScalar* jacobian = &data.m_jacobians[row.m_jacAindex];
+    for (int i = 0; i < ndof; ++i) jacobian[i] = 0.0;
+    jacobian[dof] = 1.0;
+    btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+    m_bodyA->calcAccelerationDeltasMultiDof(jacobian, response, data.scratch_r, data.scratch_v);
+    const btVector3 zero(0, 0, 0);
+    row.m_relpos1CrossNormal = zero;
+    row.m_contactNormal1 = zero;
+    row.m_relpos2CrossNormal = zero;
+    row.m_contactNormal2 = zero;
+    row.m_angularComponentA = zero;
+    row.m_angularComponentB = zero;
+    row.m_appliedImpulse = 0.0;
+    row.m_appliedPushImpulse = 0.0;
+    row.m_friction = 0.0;
+    row.m_rhsPenetration = 0.0;
+    row.m_lowerLimit = lower_torque_ * dt;
+    row.m_upperLimit = upper_torque_ * dt;
+    row.m_originalContactPoint = nullptr;
+    row.m_overrideNumSolverIterations = -1;
+    row.m_frictionIndex = -1;
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
+    const double v = m_bodyA->getVelocityVector()[dof];
+    if (!(response[dof] > SIMD_EPSILON)) {  // a massless joint: disable the row
+      row.m_jacDiagABInv = 0.0;
+      row.m_rhs = 0.0;
+      row.m_cfm = 0.0;
+      return;
+    }
+    row.m_jacDiagABInv = 1.0 / response[dof];
     if (!(row.m_jacDiagABInv > 0.0)) return;  // a massless joint: Bullet disabled the row
     const double d = 1.0 / row.m_jacDiagABInv;
     const double q = m_bodyA->getJointPos(m_linkA);
-    const double b = (kp_ * (q_ref_ - q) + kd_ * v_ref_) / gamma;
     const double c = 1.0 / (dt * gamma);
+    const double b = (kp_ * (q_ref_ - q) + kd_ * v_ref_) / gamma - c * explicit_torque_ * dt;
     const double inverse = 1.0 / (d + c);
     row.m_jacDiagABInv = inverse;
     row.m_rhs = (b - v) * inverse;
@@ -201,7 +254,7 @@ class PdConstraint : public btMultiBodyConstraint {
 
   bool enabled_ = false;
   double kp_ = 0.0, kd_ = 0.0, q_ref_ = 0.0, v_ref_ = 0.0;
-  double lower_torque_ = 0.0, upper_torque_ = 0.0;
+  double lower_torque_ = 0.0, upper_torque_ = 0.0, explicit_torque_ = 0.0;
 };
 
 // A joint limit that adds its two solver rows only in steps where the joint may reach a bound.
@@ -541,6 +594,7 @@ void SimRobot::Build() {
   v_ref_ = Eigen::VectorXd::Zero(nq);
   tau_ff_ = Eigen::VectorXd::Zero(nq);
   applied_torques_ = Eigen::VectorXd::Zero(nq);
+  last_pd_torques_ = Eigen::VectorXd::Zero(nq);
   saturated_ = Eigen::ArrayX<bool>::Constant(nq, false);
   saturation_counts_ = Eigen::VectorXi::Zero(nq);
 
@@ -570,6 +624,8 @@ void SimRobot::SetState(const Eigen::Isometry3d& X_world_root, const Eigen::Vect
     multibody_->setBaseOmega(btVector3(0, 0, 0));
   }
   multibody_->clearForcesAndTorques();
+  // A new state: last step's PD torques are no guess for it.
+  if (last_pd_torques_.size() > 0) last_pd_torques_.setZero();
   btAlignedObjectArray<btQuaternion> world_to_local;
   btAlignedObjectArray<btVector3> local_origin;
   multibody_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
@@ -687,6 +743,7 @@ void SimRobot::SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd&
 
 void SimRobot::DisablePd() {
   pd_enabled_ = false;
+  last_pd_torques_.setZero();
   for (auto& pd : pd_constraints_) {
     if (pd) static_cast<PdConstraint*>(pd.get())->Disable();
   }
@@ -704,12 +761,17 @@ void SimRobot::ApplyPd() {
     const double limit =
         effort_limits_[i] > 0.0 ? effort_limits_[i] : std::numeric_limits<double>::infinity();
     if (implicit) {
-      // The feed-forward part is explicit; the PD part gets what is left of the effort.
+      // The feed-forward part is explicit; the PD part gets what is left of the effort. With
+      // warm starting, last step's PD torque is applied explicitly too and the constraint row
+      // solves only the correction (see PdConstraint).
       const double ff = std::clamp(tau_ff_[i], -limit, limit);
+      const double warm = options_.warm_start_implicit_pd
+                              ? std::clamp(last_pd_torques_[i], -limit - ff, limit - ff)
+                              : 0.0;
       static_cast<PdConstraint*>(pd_constraints_[k].get())
-          ->Set(kp_[i], kd_[i], q_ref_[i], v_ref_[i], -limit - ff, limit - ff);
-      if (ff != 0.0) multibody_->addJointTorque(b - 1, ff);
-      applied_torques_[i] = ff;
+          ->Set(kp_[i], kd_[i], q_ref_[i], v_ref_[i], -limit - ff - warm, limit - ff - warm, warm);
+      if (ff + warm != 0.0) multibody_->addJointTorque(b - 1, ff + warm);
+      applied_torques_[i] = ff + warm;
       continue;
     }
     const double q = multibody_->getJointPos(b - 1);
@@ -734,6 +796,8 @@ void SimRobot::AfterStep() {
     const double tau_pd = pd_constraints_[k]->getAppliedImpulse(0) / dt;
     applied_torques_[i] += tau_pd;
     const double limit = effort_limits_[i];
+    const double ff = limit > 0.0 ? std::clamp(tau_ff_[i], -limit, limit) : tau_ff_[i];
+    last_pd_torques_[i] = applied_torques_[i] - ff;
     if (limit > 0.0 && std::abs(applied_torques_[i]) >= limit * (1.0 - 1e-9)) {
       saturated_[i] = true;
       ++saturation_counts_[i];

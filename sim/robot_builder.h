@@ -82,6 +82,13 @@ struct RobotBuildOptions {
   int max_hull_vertices = 100;
   /// How PD targets become torques (SetPdTargets).
   PdMode pd_mode = PdMode::kExplicitTorque;
+  /// PdMode::kImplicit only: warm-start the PD rows. Each step applies the last step's PD torque
+  /// (still within ±effort_limit) explicitly and the constraint solver solves only the
+  /// correction, so the same PD law converges in far fewer solver iterations (with
+  /// WorldOptions::warm_start_contacts, humanoid58 standing at 240 Hz: 20 iterations reach what
+  /// 50 do not). The applied torque, its clamp and saturation are unchanged. SetState and
+  /// DisablePd reset the warm start.
+  bool warm_start_implicit_pd = false;
   /// Bullet clamps every generalized velocity (joint rad/s or m/s, base m/s and rad/s) to this
   /// after each constraint impulse; Bullet's default of 100 is too low for a falling robot.
   double max_coordinate_velocity = 1000.0;
@@ -278,6 +285,8 @@ class SimRobot {
   bool pd_enabled_ = false;
   Eigen::VectorXd kp_, kd_, q_ref_, v_ref_, tau_ff_, effort_limits_;
   Eigen::VectorXd applied_torques_;
+  // PD torque (without feed-forward) of the last step, the warm start of the next.
+  Eigen::VectorXd last_pd_torques_;
   Eigen::ArrayX<bool> saturated_;
   Eigen::VectorXi saturation_counts_;
 };

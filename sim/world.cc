@@ -8,10 +8,6 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
-#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
-#include <BulletDynamics/MLCPSolvers/btLemkeSolver.h>
-#include <cstdlib>
 #include <btBulletDynamicsCommon.h>
 
 #include "sim/robot_builder.h"
@@ -70,14 +66,7 @@ World::World(const WorldOptions& options) : options_(options) {
       dispatcher_->getDispatcherFlags() &
       ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
   broadphase_ = std::make_unique<btDbvtBroadphase>();
-  if (std::getenv("MLCP")) {
-    static btDantzigSolver dantzig;
-    static btLemkeSolver lemke;
-    auto* mlcp = new btMultiBodyMLCPConstraintSolver(std::atoi(std::getenv("MLCP")) == 2 ? static_cast<btMLCPSolverInterface*>(&lemke) : &dantzig);
-    solver_.reset(mlcp);
-  } else {
-    solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  }
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   dynamics_world_ = std::make_unique<btMultiBodyDynamicsWorld>(
       dispatcher_.get(), broadphase_.get(), solver_.get(), collision_configuration_.get());
   overlap_filter_ = std::make_unique<RobotOverlapFilter>();
@@ -85,6 +74,9 @@ World::World(const WorldOptions& options) : options_(options) {
   dynamics_world_->setGravity(btVector3(options_.gravity_world.x(), options_.gravity_world.y(),
                                         options_.gravity_world.z()));
   dynamics_world_->getSolverInfo().m_numIterations = options_.solver_iterations;
+  if (options_.warm_start_contacts) {
+    dynamics_world_->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+  }
   dynamics_world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
 
   if (options_.ground) {

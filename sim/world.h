@@ -31,6 +31,11 @@ struct WorldOptions {
   double dt_s = 1.0 / 240.0;
   /// Iterations of the sequential-impulse constraint solver per step (contacts, limits).
   int solver_iterations = 50;
+  /// Start each step's contact impulses on multibodies from the last step's (Bullet's
+  /// SOLVER_USE_ARTICULATED_WARMSTARTING, factor 0.85; off in Bullet by default). Resting
+  /// contacts then converge in far fewer iterations; see
+  /// RobotBuildOptions::warm_start_implicit_pd for the PD rows.
+  bool warm_start_contacts = false;
   /// Gravity in the world frame (m/s²); the world is z-up.
   Eigen::Vector3d gravity_world{0.0, 0.0, -9.81};
   /// Whether there is a static ground plane z = 0 (normal +z).

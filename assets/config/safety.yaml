@@ -30,7 +30,7 @@ balance:
 
 physics_replay:
   rate_hz: 240.0                # fixed time step of 1/240 s
-  solver_iterations: 50         # fewer lets the implicit PD of the ankles sag
+  solver_iterations: 20         # warm-started; fewer than 15 lets the ankles sag
   stiffness_per_effort: 20.0    # kp = this * effort limit: the limit is reached at 0.05 rad error
   damping_s: 0.05               # kd = this * kp
   settle_s: 0.5                 # hold the first frame this long before playing

@@ -56,7 +56,7 @@ struct SafetyConfig {
   struct PhysicsReplay {
     /// Physics rate (Hz; the fixed time step is its inverse) and constraint-solver iterations.
     double rate_hz = 240.0;
-    int solver_iterations = 50;
+    int solver_iterations = 20;
     /// PD gains: kp_i = stiffness_per_effort · effort_limit_i (1/rad: the effort limit is
     /// reached at 1/stiffness_per_effort rad of error), kd_i = damping_s · kp_i.
     double stiffness_per_effort = 20.0;

@@ -8,6 +8,10 @@
 //
 //   physics_bench --benchmark_filter=Humanoid58
 //
+// (c) the fast configuration of (b) with warm-started implicit PD and contacts
+//     (RobotBuildOptions::warm_start_implicit_pd, WorldOptions::warm_start_contacts) at 20
+//     solver iterations, which stands better than (b) at 50.
+//
 // items_per_second is physics steps per second (240 of them are one simulated second). The
 // counters give the pelvis height after the run (0.93 m standing) and the number of ground
 // contact points, so a run in which the robot fell is visible.
@@ -43,7 +47,7 @@ bool IsFingerJoint(const std::string& name) {
 }
 
 void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_collision,
-                        PdMode pd_mode) {
+                        PdMode pd_mode, int solver_iterations = 50, bool warm_start = false) {
   const std::string path = Humanoid58Path();
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(("humanoid58 asset absent: " + path).c_str());
@@ -53,10 +57,13 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   const core::RobotModel& model = *loaded.model;
   WorldOptions world_options;
   world_options.dt_s = kDt;
+  world_options.solver_iterations = solver_iterations;
+  world_options.warm_start_contacts = warm_start;
   World world(world_options);
   RobotBuildOptions options;
   options.self_collision = self_collision;
   options.pd_mode = pd_mode;
+  options.warm_start_implicit_pd = warm_start;
   const Eigen::VectorXd q0 = model.default_positions();
   if (lock_fingers) {
     for (int k = 0; k < model.num_positions(); ++k) {
@@ -98,6 +105,10 @@ void BM_Humanoid58AllDofSelfCollision(benchmark::State& state) {
 void BM_Humanoid58FingersLockedNoSelfCollision(benchmark::State& state) {
   StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kImplicit);
 }
+void BM_Humanoid58FingersLockedNoSelfCollisionWarmStarted20(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kImplicit,
+                     /*solver_iterations=*/20, /*warm_start=*/true);
+}
 void BM_Humanoid58AllDofSelfCollisionExplicitPd(benchmark::State& state) {
   StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true,
                      PdMode::kExplicitTorque);
@@ -109,6 +120,7 @@ void BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd(benchmark::State& state
 
 BENCHMARK(BM_Humanoid58AllDofSelfCollision)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollision)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionWarmStarted20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58AllDofSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 
