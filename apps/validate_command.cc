@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,7 +16,6 @@
 #include "apps/robot_options.h"
 #include "core/common/atomic_file.h"
 #include "core/safety/batch.h"
-#include "core/safety/joint_checks.h"
 #include "core/safety/safety_config.h"
 #include "sim/checks.h"
 
@@ -91,11 +91,12 @@ int RunValidate(const ValidateArgs& args) {
   }
   const core::LoadedRobot loaded = args.robot_flags.Load(args.robot);
   const core::RobotModel& model = *loaded.model;
-  const std::string config_name = args.config.empty() ? "safety config" : args.config;
-  core::ValidateJointOverrides(config.joint_velocity.overrides, model,
-                               config_name + ": joint_velocity.overrides");
-  core::ValidateJointOverrides(config.joint_acceleration.overrides, model,
-                               config_name + ": joint_acceleration.overrides");
+  try {
+    sim::ValidateSafetyConfig(config, model);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
+                             e.what());
+  }
   const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), args.checks));
 
   const std::vector<std::string> inputs =

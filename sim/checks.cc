@@ -1,7 +1,11 @@
 #include "sim/checks.h"
 
+#include <stdexcept>
+
 #include "core/safety/gate.h"
+#include "core/safety/joint_checks.h"
 #include "sim/kinematic_checks.h"
+#include "sim/link_hulls.h"
 #include "sim/physics_replay.h"
 
 namespace rehearse::sim {
@@ -14,6 +18,34 @@ std::vector<std::unique_ptr<core::Check>> MakeAllChecks(const core::SafetyConfig
   checks.push_back(
       std::make_unique<PhysicsReplayCheck>(config.physics_replay, config.ground.foot_links));
   return checks;
+}
+
+void ValidateSafetyConfig(const core::SafetyConfig& config, const core::RobotModel& model) {
+  core::ValidateJointOverrides(config.joint_velocity.overrides, model, "joint_velocity.overrides");
+  core::ValidateJointOverrides(config.joint_acceleration.overrides, model,
+                               "joint_acceleration.overrides");
+  FindFootLinks(model, LinkHulls(model), config.ground.foot_links);
+  for (const std::string& pair : config.self_collision.allowed_pairs) {
+    const size_t bar = pair.find('|');
+    const bool known = bar != std::string::npos && model.FindLink(pair.substr(0, bar)) >= 0 &&
+                       model.FindLink(pair.substr(bar + 1)) >= 0;
+    if (!known) {
+      throw std::invalid_argument("self_collision.allowed_pairs: '" + pair +
+                                  "' is not 'link_a|link_b' of two links of robot '" +
+                                  model.name() + "'");
+    }
+  }
+  const auto& replay = config.physics_replay;
+  if (!(replay.rate_hz > 0.0)) {
+    throw std::invalid_argument("physics_replay.rate_hz: expected a rate > 0 Hz");
+  }
+  if (replay.solver_iterations < 1) {
+    throw std::invalid_argument("physics_replay.solver_iterations: expected at least 1");
+  }
+  if (!(replay.stiffness_per_effort > 0.0) || replay.damping_s < 0.0) {
+    throw std::invalid_argument(
+        "physics_replay.stiffness_per_effort must be > 0 and damping_s >= 0");
+  }
 }
 
 std::vector<std::string> AllCheckNames() {

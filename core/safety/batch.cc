@@ -48,7 +48,15 @@ MotionReport CheckOne(const std::string& path, const RobotModel& model, const Ga
   report.has_base_trajectory = bound.base_poses.has_value();
   report.missing_joints = bound.missing_joints;
   report.ignored_joints = bound.ignored_joints;
-  report.verdict = gate.Run(MotionInput{model, bound});
+  try {
+    report.verdict = gate.Run(MotionInput{model, bound});
+  } catch (const std::exception& e) {
+    // A check that cannot run on this motion (e.g. a mesh it cannot read) marks this motion
+    // only; the batch goes on.
+    report.status = MotionReport::Status::kError;
+    report.error = path + ": a check could not run: " + e.what();
+    return report;
+  }
   report.status = report.verdict.passed ? MotionReport::Status::kPass : MotionReport::Status::kFail;
   return report;
 }

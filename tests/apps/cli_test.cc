@@ -148,7 +148,18 @@ TEST_F(CliTest, PrintConfigAndBadConfig) {
   const std::string override_unknown =
       Write("unknown_joint.yaml", "joint_velocity:\n  overrides: {tail_joint: 2}\n");
   EXPECT_THAT(Rehearse("validate --config " + override_unknown + " " + Examples()).output,
-              HasSubstr("'tail_joint' is not a moving joint of robot 'humanoid58'"));
+              HasSubstr("unknown_joint.yaml: joint_velocity.overrides: 'tail_joint' is not a "
+                        "moving joint of robot 'humanoid58'"));
+}
+
+TEST_F(CliTest, ConfigNamingPartsTheRobotLacksIsRefusedBeforeTheBatch) {
+  const std::string feet = Write("feet.yaml", "ground:\n  foot_links: [hoof]\n");
+  const CliRun run = Rehearse("validate --config " + feet + " " + Examples());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output, HasSubstr("feet.yaml: ground.foot_links: 'hoof' is not a link"));
+  const std::string rate = Write("rate.yaml", "physics_replay:\n  rate_hz: 0\n");
+  EXPECT_THAT(Rehearse("validate --config " + rate + " " + Examples()).output,
+              HasSubstr("physics_replay.rate_hz: expected a rate > 0 Hz"));
 }
 
 }  // namespace
