@@ -29,6 +29,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
 # Double-precision Bullet (adds -DBT_USE_DOUBLE_PRECISION); never mix with float headers.
 pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)

@@ -418,6 +418,8 @@ def build_model():
 
 def build_markers():
     m = [("pelvis", "pelvis", (0.0, 0.0, 0.0), "pelvis origin"),
+         ("waist", "pelvis", (0.0, 0.0, WAIST_YAW_DZ + WAIST_PITCH_DZ),
+          "waist centre, where the waist pitch and roll axes cross on the yaw axis"),
          ("torso", "waist_roll_link", (0.0, 0.0, 0.22), "chest centre"),
          ("neck", "head_yaw_link", (0.0, 0.0, 0.0), "base of the neck, top of the torso"),
          ("head", "head_pitch_link", HEAD_CENTRE, "head sphere centre")]

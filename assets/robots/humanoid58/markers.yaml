@@ -7,6 +7,9 @@ markers:
   - name: pelvis
     link: pelvis
     position: [0.0, 0.0, 0.0]   # pelvis origin
+  - name: waist
+    link: pelvis
+    position: [0.0, 0.0, 0.1200]   # waist centre, where the waist pitch and roll axes cross on the yaw axis
   - name: torso
     link: waist_roll_link
     position: [0.0, 0.0, 0.2200]   # chest centre

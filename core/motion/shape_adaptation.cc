@@ -1,0 +1,250 @@
+#include "core/motion/shape_adaptation.h"
+
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/robot/kinematics.h"
+
+namespace rehearse::core {
+namespace {
+
+[[noreturn]] void FailAt(const std::string& file, const YAML::Node& node,
+                         const std::string& message) {
+  throw std::runtime_error(file + ":" + std::to_string(node.Mark().line + 1) + ": " + message);
+}
+
+YAML::Node LoadYaml(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open " + what);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+void RequireKeys(const std::string& file, const YAML::Node& map,
+                 const std::vector<std::string>& allowed, const std::string& where) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.Scalar();
+    bool known = false;
+    for (const std::string& a : allowed) known = known || a == key;
+    if (!known) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      FailAt(file, kv.first, where + ": unknown key '" + key + "' (expected " + list + ")");
+    }
+  }
+}
+
+std::string Scalar(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node[key] || !node[key].IsScalar()) {
+    FailAt(file, node, "key '" + key + "': expected a name");
+  }
+  return node[key].Scalar();
+}
+
+}  // namespace
+
+int RetargetConfig::Find(const std::string& name) const {
+  for (size_t i = 0; i < key_points.size(); ++i) {
+    if (key_points[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
+  const YAML::Node root = LoadYaml(path, "retarget config");
+  if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
+  RequireKeys(path, root, {"key_points", "ik_joints"}, "top level");
+  RetargetConfig config;
+  config.source = path;
+  const YAML::Node points = root["key_points"];
+  if (!points || !points.IsSequence() || points.size() == 0) {
+    throw std::runtime_error(path + ": key 'key_points': expected a non-empty list");
+  }
+  for (const YAML::Node& entry : points) {
+    if (!entry.IsMap()) FailAt(path, entry, "key_points: expected {name, parent, robot_marker}");
+    RequireKeys(path, entry, {"name", "parent", "robot_marker", "weight"}, "key point");
+    KeyPoint point;
+    point.name = Scalar(path, entry, "name");
+    if (config.Find(point.name) >= 0)
+      FailAt(path, entry, "duplicate key point '" + point.name + "'");
+    const std::string parent = entry["parent"] ? entry["parent"].Scalar() : "";
+    if (parent.empty()) {
+      if (!config.key_points.empty()) {
+        FailAt(path, entry, "key point '" + point.name + "': only the first key point is the root");
+      }
+    } else {
+      point.parent = config.Find(parent);
+      if (point.parent < 0) {
+        FailAt(
+            path, entry,
+            "key point '" + point.name + "': parent '" + parent + "' is not an earlier key point");
+      }
+    }
+    if (config.key_points.empty() && !parent.empty()) {
+      FailAt(path, entry, "the first key point must be the root (parent \"\")");
+    }
+    const std::string marker = Scalar(path, entry, "robot_marker");
+    point.robot_marker = model.FindMarker(marker);
+    if (point.robot_marker < 0) {
+      FailAt(path, entry,
+             "key point '" + point.name + "': robot '" + model.name() + "' has no marker '" +
+                 marker + "'");
+    }
+    if (entry["weight"]) {
+      double w = -1.0;
+      if (!YAML::convert<double>::decode(entry["weight"], w) || !(w >= 0.0)) {
+        FailAt(path, entry["weight"], "key point '" + point.name + "': weight must be >= 0");
+      }
+      point.weight = w;
+    }
+    config.key_points.push_back(point);
+  }
+  const YAML::Node joints = root["ik_joints"];
+  if (!joints || !joints.IsSequence()) {
+    throw std::runtime_error(path + ": key 'ik_joints': expected a list of joint names");
+  }
+  for (const YAML::Node& joint : joints) {
+    const std::string name = joint.Scalar();
+    if (model.FindPosition(name) < 0) {
+      FailAt(path, joint,
+             "ik_joints: '" + name + "' is not a moving joint of robot '" + model.name() + "'");
+    }
+    config.ik_joints.push_back(name);
+  }
+  return config;
+}
+
+JointMap BuiltInJointMap(const std::string& name) {
+  JointMap map;
+  map.name = name;
+  if (name == "humanml3d") {
+    map.joints = {{"pelvis", "pelvis"},
+                  {"torso", "spine3"},
+                  {"neck", "neck"},
+                  {"head", "head"},
+                  {"left_shoulder", "left_shoulder"},
+                  {"left_elbow", "left_elbow"},
+                  {"left_wrist", "left_wrist"},
+                  {"right_shoulder", "right_shoulder"},
+                  {"right_elbow", "right_elbow"},
+                  {"right_wrist", "right_wrist"}};
+  } else if (name == "cmu") {
+    map.joints = {{"pelvis", "Hips"},
+                  {"torso", "Chest2"},
+                  {"neck", "Neck"},
+                  {"head", "Head"},
+                  {"left_shoulder", "LeftShoulder"},
+                  {"left_elbow", "LeftElbow"},
+                  {"left_wrist", "LeftWrist"},
+                  {"right_shoulder", "RightShoulder"},
+                  {"right_elbow", "RightElbow"},
+                  {"right_wrist", "RightWrist"}};
+  } else {
+    throw std::invalid_argument("unknown joint map '" + name + "' (built in: humanml3d, cmu)");
+  }
+  return map;
+}
+
+JointMap DetectJointMap(const HumanSkeleton& skeleton) {
+  std::string why;
+  for (const std::string name : {"humanml3d", "cmu"}) {
+    const JointMap map = BuiltInJointMap(name);
+    std::string missing;
+    for (const auto& [key, joint] : map.joints) {
+      if (skeleton.Find(joint) < 0) missing += (missing.empty() ? "" : ", ") + joint;
+    }
+    if (missing.empty()) return map;
+    why += "; " + name + " lacks " + missing;
+  }
+  throw std::runtime_error("no built-in joint map fits this skeleton" + why +
+                           " (give one with --joint-map)");
+}
+
+JointMap LoadJointMap(const std::string& path) {
+  const YAML::Node root = LoadYaml(path, "joint map");
+  if (!root.IsMap()) throw std::runtime_error(path + ": expected {name, joints: {...}}");
+  RequireKeys(path, root, {"name", "joints"}, "top level");
+  JointMap map;
+  map.name = root["name"] ? root["name"].Scalar() : path;
+  const YAML::Node joints = root["joints"];
+  if (!joints || !joints.IsMap()) {
+    throw std::runtime_error(path + ": key 'joints': expected a map key_point: skeleton_joint");
+  }
+  for (const auto& kv : joints) {
+    if (!kv.second.IsScalar()) FailAt(path, kv.second, "joints: expected a joint name");
+    map.joints[kv.first.Scalar()] = kv.second.Scalar();
+  }
+  return map;
+}
+
+std::vector<Eigen::Matrix3Xd> HumanKeyPoints(const HumanMotion& motion, const JointMap& map,
+                                             const RetargetConfig& config) {
+  std::vector<int> joint_of_key;
+  for (const KeyPoint& point : config.key_points) {
+    auto it = map.joints.find(point.name);
+    if (it == map.joints.end()) {
+      throw std::runtime_error(motion.source + ": joint map '" + map.name +
+                               "' has no joint for key point '" + point.name + "'");
+    }
+    const int joint = motion.skeleton.Find(it->second);
+    if (joint < 0) {
+      throw std::runtime_error(motion.source + ": key point '" + point.name +
+                               "': the skeleton has "
+                               "no joint '" +
+                               it->second + "' (joint map '" + map.name + "')");
+    }
+    joint_of_key.push_back(joint);
+  }
+  std::vector<Eigen::Matrix3Xd> out;
+  out.reserve(static_cast<size_t>(motion.num_frames()));
+  const auto count = static_cast<Eigen::Index>(joint_of_key.size());
+  for (const Eigen::Matrix3Xd& frame : motion.positions_m) {
+    Eigen::Matrix3Xd points(3, count);
+    for (Eigen::Index k = 0; k < count; ++k)
+      points.col(k) = frame.col(joint_of_key[static_cast<size_t>(k)]);
+    out.push_back(std::move(points));
+  }
+  return out;
+}
+
+std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetConfig& config) {
+  const std::vector<Eigen::Isometry3d> poses =
+      ForwardKinematics(model, Eigen::Isometry3d::Identity(), model.default_positions());
+  std::vector<double> lengths;
+  for (const KeyPoint& point : config.key_points) {
+    if (point.parent < 0) {
+      lengths.push_back(0.0);
+      continue;
+    }
+    const int parent_marker = config.key_points[static_cast<size_t>(point.parent)].robot_marker;
+    lengths.push_back((MarkerPosition(model, poses, point.robot_marker) -
+                       MarkerPosition(model, poses, parent_marker))
+                          .norm());
+  }
+  return lengths;
+}
+
+Eigen::Matrix3Xd AdaptShape(const Eigen::Matrix3Xd& human_key_points, const RetargetConfig& config,
+                            const std::vector<double>& robot_lengths,
+                            const Eigen::Vector3d& root_world) {
+  const auto count = static_cast<Eigen::Index>(config.key_points.size());
+  Eigen::Matrix3Xd robot(3, count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const KeyPoint& point = config.key_points[static_cast<size_t>(i)];
+    if (point.parent < 0) {
+      robot.col(i) = root_world;
+      continue;
+    }
+    const Eigen::Vector3d segment = human_key_points.col(i) - human_key_points.col(point.parent);
+    const double length = segment.norm();
+    robot.col(i) = robot.col(point.parent);
+    if (length > 1e-9) robot.col(i) += segment / length * robot_lengths[static_cast<size_t>(i)];
+  }
+  return robot;
+}
+
+}  // namespace rehearse::core

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/motion/human_motion.h"
+#include "core/robot/robot_model.h"
+
+namespace rehearse::core {
+
+/// A point matched between a human skeleton and the robot.
+struct KeyPoint {
+  std::string name;
+  /// Index of the parent key point in RetargetConfig::key_points; -1 for the root.
+  int parent = -1;
+  /// Index of the robot marker (RobotModel::markers()) it corresponds to.
+  int robot_marker = -1;
+  /// Weight of its IK residual.
+  double weight = 1.0;
+};
+
+/// The retargeting description of a robot (`retarget.yaml` beside its URDF).
+struct RetargetConfig {
+  /// Parents come before their children; key_points[0] is the root.
+  std::vector<KeyPoint> key_points;
+  /// Coordinates the per-frame IK solves, by joint name.
+  std::vector<std::string> ik_joints;
+  std::string source;
+
+  int Find(const std::string& name) const;
+};
+
+/// Reads a retarget.yaml and resolves it against the robot. Throws std::runtime_error
+/// "FILE:LINE: ..." on unknown keys, a parent that is not an earlier key point, a marker the
+/// robot lacks, an unknown or fixed ik joint, or a missing root.
+RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model);
+
+/// Which human skeleton joint stands for each key point.
+struct JointMap {
+  std::string name;
+  /// key point name → skeleton joint name.
+  std::map<std::string, std::string> joints;
+};
+
+/// The built-in maps: "humanml3d" (the SMPL-like 22-joint skeleton of HumanML3D and the
+/// text-to-motion models trained on it) and "cmu" (the 31-joint CMU motion-capture BVH
+/// skeleton). Throws std::invalid_argument for another name.
+JointMap BuiltInJointMap(const std::string& name);
+
+/// The built-in map whose joints all exist in `skeleton`, or std::runtime_error naming the
+/// joints each map lacks.
+JointMap DetectJointMap(const HumanSkeleton& skeleton);
+
+/// Reads a YAML map `{name: ..., joints: {key_point: skeleton_joint, ...}}`; throws
+/// std::runtime_error "FILE:LINE: ..." when malformed.
+JointMap LoadJointMap(const std::string& path);
+
+/// Key point positions (3 × K, the order of config.key_points) at every frame. Throws
+/// std::runtime_error naming the motion, the key point and the joint the skeleton lacks.
+std::vector<Eigen::Matrix3Xd> HumanKeyPoints(const HumanMotion& motion, const JointMap& map,
+                                             const RetargetConfig& config);
+
+/// The robot's segment length to each key point from its parent (m), measured at the default
+/// pose with the model's FK; 0 for the root.
+std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetConfig& config);
+
+/// Shape adaptation (the paper's Eq. 2–3): walks the key points parents first and sets
+/// p_r[i] = p_r[parent] + (p_h[i] − p_h[parent]) / ‖p_h[i] − p_h[parent]‖ · L[i], starting from
+/// p_r[root] = `root_world`. A zero-length human segment keeps its parent's position.
+Eigen::Matrix3Xd AdaptShape(const Eigen::Matrix3Xd& human_key_points, const RetargetConfig& config,
+                            const std::vector<double>& robot_lengths,
+                            const Eigen::Vector3d& root_world);
+
+}  // namespace rehearse::core

@@ -1,0 +1,177 @@
+#include "core/motion/shape_adaptation.h"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/motion/bvh_reader.h"
+#include "core/motion/npy_reader.h"
+#include "core/robot/kinematics.h"
+#include "core/robot/urdf_loader.h"
+
+namespace rehearse::core {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kRobotDir = std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58";
+
+const RobotModel& Humanoid() {
+  static const auto loaded = LoadRobotModel(kRobotDir + "/humanoid58.urdf");
+  return *loaded.model;
+}
+
+const RetargetConfig& Config() {
+  static const RetargetConfig config = LoadRetargetConfig(kRobotDir + "/retarget.yaml", Humanoid());
+  return config;
+}
+
+std::string ConfigError(const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                           "_retarget.yaml";
+  std::ofstream(path) << text;
+  try {
+    LoadRetargetConfig(path, Humanoid());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a refusal of:\n" << text;
+  return {};
+}
+
+// Robot key points at configuration q (3 × K), root at the origin.
+Eigen::Matrix3Xd RobotKeyPoints(const Eigen::VectorXd& q) {
+  const auto poses = ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), q);
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(Config().key_points.size()));
+  for (size_t i = 0; i < Config().key_points.size(); ++i) {
+    points.col(static_cast<Eigen::Index>(i)) =
+        MarkerPosition(Humanoid(), poses, Config().key_points[i].robot_marker);
+  }
+  return points;
+}
+
+TEST(RetargetConfigTest, ShippedConfigResolvesAgainstTheRobot) {
+  const RetargetConfig& config = Config();
+  ASSERT_EQ(config.key_points.size(), 10u);
+  EXPECT_EQ(config.key_points[0].name, "pelvis");
+  EXPECT_EQ(config.key_points[0].parent, -1);
+  EXPECT_EQ(config.key_points[static_cast<size_t>(config.Find("left_wrist"))].parent,
+            config.Find("left_elbow"));
+  EXPECT_EQ(config.ik_joints.size(), 20u);
+}
+
+TEST(RetargetConfigTest, RefusesMalformedConfigs) {
+  EXPECT_THAT(ConfigError("key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\n"
+                          "  - {name: head, parent: neck, robot_marker: head}\nik_joints: []\n"),
+              HasSubstr(":3: key point 'head': parent 'neck' is not an earlier key point"));
+  EXPECT_THAT(ConfigError("key_points:\n  - {name: pelvis, parent: \"\", robot_marker: tail}\n"
+                          "ik_joints: []\n"),
+              HasSubstr(":2: key point 'pelvis': robot 'humanoid58' has no marker 'tail'"));
+  EXPECT_THAT(ConfigError("key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\n"
+                          "ik_joints: [tail_joint]\n"),
+              HasSubstr(":3: ik_joints: 'tail_joint' is not a moving joint"));
+  EXPECT_THAT(ConfigError("key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis, "
+                          "colour: red}\nik_joints: []\n"),
+              HasSubstr("unknown key 'colour'"));
+  EXPECT_THAT(ConfigError("keypoints: []\n"), HasSubstr("unknown key 'keypoints'"));
+}
+
+TEST(ShapeAdaptationTest, RobotLengthsAndHumanDirections) {
+  const std::vector<double> lengths = RobotSegmentLengths(Humanoid(), Config());
+  EXPECT_EQ(lengths[0], 0.0);
+  for (size_t i = 1; i < lengths.size(); ++i) EXPECT_GT(lengths[i], 0.01) << i;
+  // A human T: everything doubled in size. Adaptation keeps directions, takes robot lengths.
+  const Eigen::Matrix3Xd robot0 = RobotKeyPoints(Humanoid().default_positions());
+  const Eigen::Matrix3Xd human = 2.0 * robot0;
+  const Eigen::Vector3d root(1.0, 2.0, 0.93);
+  const Eigen::Matrix3Xd adapted = AdaptShape(human, Config(), lengths, root);
+  EXPECT_TRUE(adapted.col(0).isApprox(root));
+  for (size_t i = 1; i < Config().key_points.size(); ++i) {
+    const int parent = Config().key_points[i].parent;
+    const auto c = static_cast<Eigen::Index>(i);
+    EXPECT_NEAR((adapted.col(c) - adapted.col(parent)).norm(), lengths[i], 1e-12);
+  }
+}
+
+TEST(ShapeAdaptationTest, RecoversTheRobotFromAHumanScaledSkeletonWithinOneCentimetre) {
+  // Motions from humanoid58's own FK, stretched per segment like a differently built human:
+  // shape adaptation must give the robot's own key points back.
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> stretch(0.8, 1.3);
+  const std::vector<double> lengths = RobotSegmentLengths(Humanoid(), Config());
+  const RobotModel& model = Humanoid();
+  double worst = 0.0;
+  double worst_mean = 0.0;
+  for (int trial = 0; trial < 30; ++trial) {
+    Eigen::VectorXd q = model.default_positions();
+    for (const std::string& joint : Config().ik_joints) {
+      const int k = model.FindPosition(joint);
+      const double mid = 0.5 * (model.lower_limits()[k] + model.upper_limits()[k]);
+      const double half = 0.4 * (model.upper_limits()[k] - model.lower_limits()[k]);
+      q[k] = mid + half * u(rng);
+    }
+    const Eigen::Matrix3Xd robot = RobotKeyPoints(q);
+    Eigen::Matrix3Xd human = robot;
+    for (size_t i = 1; i < Config().key_points.size(); ++i) {
+      const int parent = Config().key_points[i].parent;
+      const auto c = static_cast<Eigen::Index>(i);
+      human.col(c) = human.col(parent) + stretch(rng) * (robot.col(c) - robot.col(parent));
+    }
+    const Eigen::Matrix3Xd adapted = AdaptShape(human, Config(), lengths, robot.col(0));
+    const Eigen::VectorXd errors = (adapted - robot).colwise().norm().transpose();
+    worst = std::max(worst, errors.maxCoeff());
+    worst_mean = std::max(worst_mean, errors.mean());
+  }
+  EXPECT_LT(worst_mean, 0.01) << "mean key-point error of the worst pose";
+  // Only the head moves off its segment: the head joints turn about centres 3 and 6 cm above
+  // the neck point, so the neck-to-head distance changes a little with head pitch and roll.
+  EXPECT_LT(worst, 0.015);
+}
+
+TEST(JointMapTest, BuiltInMapsFitTheRealSkeletons) {
+  const std::string shared = REHEARSE_SHARED_DATA_DIR;
+  const std::string npy = shared + "/motions/humanml3d/012314.npy";
+  const std::string bvh = shared + "/motions/cmu/131_01.bvh";
+  if (!std::filesystem::exists(npy) || !std::filesystem::exists(bvh)) {
+    GTEST_SKIP() << "third-party data absent under " << shared;
+  }
+  const HumanMotion humanml3d = ReadHumanMl3dNpy(npy);
+  EXPECT_EQ(DetectJointMap(humanml3d.skeleton).name, "humanml3d");
+  const HumanMotion cmu = ReadBvh(bvh);
+  EXPECT_EQ(DetectJointMap(cmu.skeleton).name, "cmu");
+  for (const HumanMotion* motion : {&humanml3d, &cmu}) {
+    const auto points = HumanKeyPoints(*motion, DetectJointMap(motion->skeleton), Config());
+    ASSERT_EQ(static_cast<int>(points.size()), motion->num_frames());
+    const Eigen::Matrix3Xd& p = points[0];
+    // Head above pelvis; left shoulder on the left (+y) of the right one.
+    EXPECT_GT(p(2, Config().Find("head")), p(2, Config().Find("pelvis")) + 0.3) << motion->source;
+    EXPECT_GT(p(1, Config().Find("left_shoulder")), p(1, Config().Find("right_shoulder")))
+        << motion->source;
+  }
+}
+
+TEST(JointMapTest, UnknownSkeletonAndMissingJointsAreNamed) {
+  HumanSkeleton skeleton;
+  skeleton.names = {"root", "spine"};
+  skeleton.parents = {-1, 0};
+  try {
+    DetectJointMap(skeleton);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("humanml3d lacks"));
+    EXPECT_THAT(e.what(), HasSubstr("--joint-map"));
+  }
+  HumanMotion motion;
+  motion.skeleton = skeleton;
+  motion.source = "odd.bvh";
+  EXPECT_THROW(HumanKeyPoints(motion, BuiltInJointMap("cmu"), Config()), std::runtime_error);
+  EXPECT_THROW(BuiltInJointMap("smplx"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rehearse::core
