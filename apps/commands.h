@@ -10,6 +10,9 @@ void AddInfoCommand(CLI::App& app);
 /// `rehearse validate FILES_OR_DIRS...`: the batch safety gate.
 void AddValidateCommand(CLI::App& app);
 
+/// `rehearse retarget INPUT -o OUT.csv`: human motion → robot joint trajectory.
+void AddRetargetCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "rehearse 0.1.0");
   rehearse::apps::AddInfoCommand(app);
   rehearse::apps::AddValidateCommand(app);
+  rehearse::apps::AddRetargetCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

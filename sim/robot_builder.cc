@@ -336,6 +336,15 @@ void SimRobot::Build() {
     }
     excluded_links.emplace_back(a, b);
   }
+  std::vector<int> support_links;
+  for (const std::string& name : options_.support_links) {
+    const int l = model_.FindLink(name);
+    if (l < 0) {
+      throw std::invalid_argument(model_.source_path() + ": support link '" + name +
+                                  "': no link of that name in robot '" + model_.name() + "'");
+    }
+    support_links.push_back(l);
+  }
 
   // Group links into Bullet bodies. A link joins its parent's body when its joint is fixed or
   // locked and merging is on; otherwise it anchors a new body. X_anchor_link: pose of each link
@@ -587,6 +596,25 @@ void SimRobot::Build() {
     }
   }
 
+  if (options_.pd_mode == PdMode::kStableContact) {
+    // The static part of the prediction's tree: parents, coordinates, masses, inertias.
+    tree_.resize(static_cast<size_t>(num_bodies));
+    may_support_.assign(static_cast<size_t>(num_bodies), support_links.empty() ? 1 : 0);
+    for (int l : support_links)
+      may_support_[static_cast<size_t>(link_body_[static_cast<size_t>(l)])] = 1;
+    for (int b = 0; b < num_bodies; ++b) {
+      const Body& body = bodies_[static_cast<size_t>(b)];
+      TreeBody& node = tree_[static_cast<size_t>(b)];
+      node.parent = body.parent_body;
+      node.mass_kg = body.mass_kg;
+      if (body.q_index >= 0) {
+        node.coordinate = static_cast<int>(q_of_coordinate_.size());
+        node.prismatic = joints[static_cast<size_t>(body.joint)].type == JointType::kPrismatic;
+        q_of_coordinate_.push_back(body.q_index);
+      }
+    }
+  }
+
   effort_limits_ = model_.effort_limits();
   kp_ = Eigen::VectorXd::Zero(nq);
   kd_ = Eigen::VectorXd::Zero(nq);
@@ -753,6 +781,10 @@ void SimRobot::ApplyPd() {
   applied_torques_.setZero();
   saturated_.setConstant(false);
   if (!pd_enabled_) return;
+  if (options_.pd_mode == PdMode::kStableContact) {
+    ApplyStableContactPd();
+    return;
+  }
   const bool implicit = options_.pd_mode == PdMode::kImplicit;
   for (size_t k = 0; k < body_of_q_.size(); ++k) {
     const int b = body_of_q_[k];
@@ -784,6 +816,75 @@ void SimRobot::ApplyPd() {
     }
     applied_torques_[i] = tau;
     multibody_->addJointTorque(b - 1, tau);
+  }
+}
+
+void SimRobot::ApplyStableContactPd() {
+  // The tree at the current state: Bullet body frames are at the centre of mass along the
+  // principal axes; joint axes pass through the anchor link's URDF frame origin.
+  BodyPosesWorld(&X_world_body_);
+  for (size_t b = 0; b < tree_.size(); ++b) {
+    const Body& body = bodies_[b];
+    TreeBody& node = tree_[b];
+    const Eigen::Isometry3d& X = X_world_body_[b];
+    node.p_world_com = X.translation();
+    node.I_world_com = X.linear() * body.principal_inertia.asDiagonal() * X.linear().transpose();
+    if (node.coordinate >= 0) {
+      const Eigen::Isometry3d X_world_anchor =
+          X * X_body_link_[static_cast<size_t>(body.anchor_link)];
+      node.axis_world = X_world_anchor.linear() * model_.joint(body.joint).axis.normalized();
+      node.p_world_joint = X_world_anchor.translation();
+    }
+  }
+  // Supports: the bodies that may be one and touched the ground in the last step.
+  supports_.clear();
+  if (options_.fixed_base) supports_.push_back(0);
+  for (const Contact& contact : GroundContacts()) {
+    const int b = link_body_[static_cast<size_t>(contact.link_a)];
+    if (may_support_[static_cast<size_t>(b)] &&
+        std::find(supports_.begin(), supports_.end(), b) == supports_.end()) {
+      supports_.push_back(b);
+    }
+  }
+  std::sort(supports_.begin(), supports_.end());
+
+  const auto n = static_cast<Eigen::Index>(q_of_coordinate_.size());
+  spd_kp_.resize(n);
+  spd_kd_.resize(n);
+  spd_q_error_.resize(n);
+  spd_v_.resize(n);
+  spd_v_ref_.resize(n);
+  spd_tau_ff_.resize(n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    const auto i = static_cast<Eigen::Index>(q_of_coordinate_[static_cast<size_t>(c)]);
+    const int link = body_of_q_[static_cast<size_t>(i)] - 1;
+    spd_kp_[c] = kp_[i];
+    spd_kd_[c] = kd_[i];
+    spd_q_error_[c] = q_ref_[i] - multibody_->getJointPos(link);
+    spd_v_[c] = multibody_->getJointVel(link);
+    spd_v_ref_[c] = v_ref_[i];
+    spd_tau_ff_[c] = tau_ff_[i];
+  }
+  // Base velocity at the reference point, the base's centre of mass: Bullet's own.
+  Eigen::Matrix<double, 6, 1> base_velocity;
+  base_velocity << ToEigen(multibody_->getBaseOmega()), ToEigen(multibody_->getBaseVel());
+  stable_pd_.ComputeDynamics(tree_, static_cast<int>(n), tree_[0].p_world_com,
+                             world_->options().gravity_world);
+  const Eigen::VectorXd& tau =
+      stable_pd_.Torques(tree_, supports_, spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_,
+                         spd_tau_ff_, base_velocity, world_->dt_s());
+  for (Eigen::Index c = 0; c < n; ++c) {
+    const auto i = static_cast<Eigen::Index>(q_of_coordinate_[static_cast<size_t>(c)]);
+    const double limit =
+        effort_limits_[i] > 0.0 ? effort_limits_[i] : std::numeric_limits<double>::infinity();
+    double torque = tau[c];
+    if (std::abs(torque) > limit) {
+      torque = std::copysign(limit, torque);
+      saturated_[i] = true;
+      ++saturation_counts_[i];
+    }
+    applied_torques_[i] = torque;
+    multibody_->addJointTorque(body_of_q_[static_cast<size_t>(i)] - 1, torque);
   }
 }
 

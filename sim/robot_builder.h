@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "core/robot/robot_model.h"
+#include "sim/contact_stable_pd.h"
 #include "sim/world.h"
 
 class btCollisionShape;
@@ -41,6 +42,16 @@ enum class PdMode {
   /// stable, so real actuator gains work at 240 Hz on 15 g finger links; the applied torque is
   /// the solver's impulse / dt (approximate to the solver's convergence).
   kImplicit,
+  /// Stable PD with a contact-aware prediction (ContactStablePd in sim/contact_stable_pd.h):
+  /// each step, before Bullet steps, the PD law of kImplicit, τ = kp (q_ref − q⁺) + kd (v_ref −
+  /// v⁺), is evaluated with q⁺ and v⁺ predicted from the floating-base mass matrix and gravity,
+  /// holding still the support links that touched the ground in the last step; the torque is
+  /// clamped to the effort limit and applied with addJointTorque. Bullet's solver then sees
+  /// only contacts and limits (no PD rows), so a step costs far less than with kImplicit. Stable
+  /// at real actuator gains where kExplicitTorque diverges; the torque is exact (no solver
+  /// convergence), the prediction approximate (Coriolis terms neglected, a support held still
+  /// even when it is about to slide or lift).
+  kStableContact,
 };
 
 /// How AddRobot turns a RobotModel into a Bullet multibody.
@@ -89,6 +100,10 @@ struct RobotBuildOptions {
   /// 50 do not). The applied torque, its clamp and saturation are unchanged. SetState and
   /// DisablePd reset the warm start.
   bool warm_start_implicit_pd = false;
+  /// PdMode::kStableContact only: links (by name) that the prediction holds still while any
+  /// link of their Bullet body touched the ground in the last step (normally the feet). Empty:
+  /// every body that touched the ground.
+  std::vector<std::string> support_links;
   /// Bullet clamps every generalized velocity (joint rad/s or m/s, base m/s and rad/s) to this
   /// after each constraint impulse; Bullet's default of 100 is too low for a falling robot.
   double max_coordinate_velocity = 1000.0;
@@ -179,8 +194,9 @@ class SimRobot {
   /// Targets for PD tracking (model q order) and an optional feed-forward torque. From the next
   /// Step() on, every step applies τ = kp (q_ref − q) + kd (v_ref − v) + τ_ff, clamped to
   /// ±effort_limit of the joint: computed from the state at the start of the step and applied
-  /// with addJointTorque (PdMode::kExplicitTorque), or solved at the end of the step
-  /// (PdMode::kImplicit).
+  /// with addJointTorque (PdMode::kExplicitTorque), solved at the end of the step
+  /// (PdMode::kImplicit), or evaluated at the predicted end of the step and applied with
+  /// addJointTorque (PdMode::kStableContact).
   void SetPdTargets(const Eigen::VectorXd& q_ref, const Eigen::VectorXd& v_ref,
                     const Eigen::VectorXd* tau_ff = nullptr);
   /// Stops PD control: no joint torques from the next step on (the joints go limp).
@@ -226,6 +242,13 @@ class SimRobot {
   /// body index as user index.
   static constexpr int kColliderTag = 0x5e7;
 
+  /// PdMode::kStableContact: the prediction of the last step (mass matrix, gravity term,
+  /// predicted accelerations in the coordinates of its tree of Bullet bodies), for tests and
+  /// debugging.
+  const ContactStablePd& stable_pd() const { return stable_pd_; }
+  /// PdMode::kStableContact: the Bullet bodies held still in the last step's prediction.
+  const std::vector<int>& stable_pd_supports() const { return supports_; }
+
   /// The Bullet multibody (owned by this robot), for code inside sim/.
   btMultiBody* bullet_multibody() { return multibody_.get(); }
   const btMultiBody* bullet_multibody() const { return multibody_.get(); }
@@ -255,6 +278,7 @@ class SimRobot {
   SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options);
   void Build();
   void ApplyPd();
+  void ApplyStableContactPd();
   void AfterStep();
   bool StateIsFinite() const;
   // Model link of child shape `shape_index` of body `body` (-1 when unknown).
@@ -289,6 +313,16 @@ class SimRobot {
   Eigen::VectorXd last_pd_torques_;
   Eigen::ArrayX<bool> saturated_;
   Eigen::VectorXi saturation_counts_;
+
+  // PdMode::kStableContact: the tree of Bullet bodies handed to the prediction, which body may
+  // be a support, the q index of each joint coordinate of the tree, and work space.
+  ContactStablePd stable_pd_;
+  std::vector<TreeBody> tree_;
+  std::vector<char> may_support_;
+  std::vector<int> supports_;
+  std::vector<int> q_of_coordinate_;
+  std::vector<Eigen::Isometry3d> X_world_body_;
+  Eigen::VectorXd spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_, spd_tau_ff_;
 };
 
 /// Builds a Bullet multibody for `model` in `world` and returns it (owned by the world, valid

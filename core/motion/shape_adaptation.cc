@@ -131,7 +131,9 @@ JointMap BuiltInJointMap(const std::string& name) {
                   {"left_wrist", "left_wrist"},
                   {"right_shoulder", "right_shoulder"},
                   {"right_elbow", "right_elbow"},
-                  {"right_wrist", "right_wrist"}};
+                  {"right_wrist", "right_wrist"},
+                  {"left_hip", "left_hip"},
+                  {"right_hip", "right_hip"}};
   } else if (name == "cmu") {
     map.joints = {{"pelvis", "Hips"},
                   {"torso", "Chest2"},
@@ -142,7 +144,9 @@ JointMap BuiltInJointMap(const std::string& name) {
                   {"left_wrist", "LeftWrist"},
                   {"right_shoulder", "RightShoulder"},
                   {"right_elbow", "RightElbow"},
-                  {"right_wrist", "RightWrist"}};
+                  {"right_wrist", "RightWrist"},
+                  {"left_hip", "LeftHip"},
+                  {"right_hip", "RightHip"}};
   } else {
     throw std::invalid_argument("unknown joint map '" + name + "' (built in: humanml3d, cmu)");
   }

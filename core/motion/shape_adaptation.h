@@ -38,10 +38,11 @@ struct RetargetConfig {
 /// robot lacks, an unknown or fixed ik joint, or a missing root.
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model);
 
-/// Which human skeleton joint stands for each key point.
+/// Which human skeleton joint stands for each key point, plus "left_hip" and "right_hip",
+/// which give the body's heading.
 struct JointMap {
   std::string name;
-  /// key point name → skeleton joint name.
+  /// key point (or hip) name → skeleton joint name.
   std::map<std::string, std::string> joints;
 };
 

@@ -162,5 +162,25 @@ TEST_F(CliTest, ConfigNamingPartsTheRobotLacksIsRefusedBeforeTheBatch) {
               HasSubstr("physics_replay.rate_hz: expected a rate > 0 Hz"));
 }
 
+TEST_F(CliTest, RetargetWritesATrajectoryTheGateReads) {
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  const CliRun missing = Rehearse("retarget " + (dir_ / "none.npy").string() + " -o x.csv");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("none.npy: cannot open"));
+  if (!fs::exists(npy)) GTEST_SKIP() << "third-party data absent: " << npy;
+  const std::string out = (dir_ / "retargeted.csv").string();
+  const std::string report = (dir_ / "retarget.json").string();
+  const CliRun run = Rehearse("retarget " + npy + " -o " + out + " --fps 30 --report " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("key-point error after IK: mean"));
+  EXPECT_THAT(run.output, HasSubstr("walking"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["output_frames"], 254);  // 8.45 s at 30 fps
+  EXPECT_EQ(json["joint_map"], "humanml3d");
+  const CliRun gate = Rehearse("validate --no-progress --checks joint_position " + out);
+  EXPECT_EQ(gate.exit_code, 0) << gate.output;
+}
+
 }  // namespace
 }  // namespace rehearse::apps

@@ -12,6 +12,10 @@
 //     (RobotBuildOptions::warm_start_implicit_pd, WorldOptions::warm_start_contacts) at 20
 //     solver iterations, which stands better than (b) at 50.
 //
+// (d) the fast configuration of (b) with contact-aware stable PD (PdMode::kStableContact, the
+//     feet as supports, warm-started contacts): Bullet solves only the contacts, here at 10, 5,
+//     3 and 2 iterations; its acceptance (tests/sim/contact_stable_pd_test.cc) holds down to 2.
+//
 // items_per_second is physics steps per second (240 of them are one simulated second). The
 // counters give the pelvis height after the run (0.93 m standing) and the number of ground
 // contact points, so a run in which the robot fell is visible.
@@ -64,6 +68,7 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   options.self_collision = self_collision;
   options.pd_mode = pd_mode;
   options.warm_start_implicit_pd = warm_start;
+  options.support_links = {"left_ankle_roll_link", "right_ankle_roll_link"};
   const Eigen::VectorXd q0 = model.default_positions();
   if (lock_fingers) {
     for (int k = 0; k < model.num_positions(); ++k) {
@@ -75,7 +80,7 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   Eigen::Isometry3d X_world_pelvis = Eigen::Isometry3d::Identity();
   X_world_pelvis.translation().z() = kStandingPelvisHeight;
   robot.SetState(X_world_pelvis, q0);
-  if (pd_mode == PdMode::kImplicit) {
+  if (pd_mode != PdMode::kExplicitTorque) {
     const Eigen::VectorXd kp = model.effort_limits() / kSaturationError;
     robot.SetPdGains(kp, kp / 20.0);
   } else {
@@ -109,6 +114,11 @@ void BM_Humanoid58FingersLockedNoSelfCollisionWarmStarted20(benchmark::State& st
   StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kImplicit,
                      /*solver_iterations=*/20, /*warm_start=*/true);
 }
+void BM_Humanoid58FingersLockedNoSelfCollisionStableContactPd(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kStableContact,
+                     static_cast<int>(state.range(0)),
+                     /*warm_start=*/true);
+}
 void BM_Humanoid58AllDofSelfCollisionExplicitPd(benchmark::State& state) {
   StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true,
                      PdMode::kExplicitTorque);
@@ -121,6 +131,12 @@ void BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd(benchmark::State& state
 BENCHMARK(BM_Humanoid58AllDofSelfCollision)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollision)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionWarmStarted20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionStableContactPd)
+    ->Arg(10)
+    ->Arg(5)
+    ->Arg(3)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58AllDofSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 

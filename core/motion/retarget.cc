@@ -1,0 +1,188 @@
+#include "core/motion/retarget.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/motion/bvh_reader.h"
+#include "core/motion/npy_reader.h"
+#include "core/motion/upper_body_ik.h"
+#include "core/robot/kinematics.h"
+
+namespace rehearse::core {
+namespace {
+
+// A frame whose worst key point misses by more than this is solved again from the default pose.
+constexpr double kRestartError_m = 0.05;
+
+int MappedJoint(const HumanMotion& motion, const JointMap& map, const std::string& key) {
+  auto it = map.joints.find(key);
+  const int joint = it == map.joints.end() ? -1 : motion.skeleton.Find(it->second);
+  if (joint < 0) {
+    throw std::runtime_error(motion.source + ": joint map '" + map.name + "' gives no joint of " +
+                             "this skeleton for '" + key + "'");
+  }
+  return joint;
+}
+
+// Linear resampling of a trajectory (base poses by slerp) onto a new frame rate.
+JointTrajectory Resample(const JointTrajectory& in, double fps) {
+  JointTrajectory out;
+  out.joint_names = in.joint_names;
+  out.source = in.source;
+  const double duration = in.duration_s();
+  const int frames = static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
+  out.positions.resize(frames, in.num_joints());
+  if (in.base_poses) out.base_poses.emplace();
+  int segment = 0;
+  for (int f = 0; f < frames; ++f) {
+    const double t = in.times_s.front() + f / fps;
+    while (segment + 2 < in.num_frames() && in.times_s[static_cast<size_t>(segment + 1)] <= t) {
+      ++segment;
+    }
+    const int next = std::min(segment + 1, in.num_frames() - 1);
+    const double t0 = in.times_s[static_cast<size_t>(segment)];
+    const double t1 = in.times_s[static_cast<size_t>(next)];
+    const double s = next == segment ? 0.0 : std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+    out.times_s.push_back(t);
+    // a + s (b − a), kept between a and b: rounding must not push a value at a joint limit
+    // past it.
+    const auto from = in.positions.row(segment).array();
+    const auto to = in.positions.row(next).array();
+    out.positions.row(f) = (from + s * (to - from)).max(from.min(to)).min(from.max(to)).matrix();
+    if (in.base_poses) {
+      const BasePose& a = (*in.base_poses)[static_cast<size_t>(segment)];
+      const BasePose& b = (*in.base_poses)[static_cast<size_t>(next)];
+      BasePose pose;
+      pose.position_m = (1 - s) * a.position_m + s * b.position_m;
+      pose.orientation = a.orientation.slerp(s, b.orientation);
+      out.base_poses->push_back(pose);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+HumanMotion ReadHumanMotion(const std::string& path, double npy_fps, int sample, double bvh_scale) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".npy") {
+    NpyReadOptions options;
+    options.fps = npy_fps;
+    options.sample = sample;
+    return ReadHumanMl3dNpy(path, options);
+  }
+  if (ext == ".bvh") {
+    BvhReadOptions options;
+    options.scale = bvh_scale;
+    return ReadBvh(path, options);
+  }
+  throw std::runtime_error(path + ": expected a .npy (HumanML3D) or .bvh human motion, found '" +
+                           ext + "'");
+}
+
+RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
+                        const RetargetConfig& config, const JointMap& map,
+                        const RetargetOptions& options) {
+  if (motion.num_frames() < 1) throw std::runtime_error(motion.source + ": no frames");
+  const std::vector<Eigen::Matrix3Xd> human = HumanKeyPoints(motion, map, config);
+  const int left_hip = MappedJoint(motion, map, "left_hip");
+  const int right_hip = MappedJoint(motion, map, "right_hip");
+  const int root = MappedJoint(motion, map, config.key_points.front().name);
+
+  // The root path over the floor and the heading the hips give.
+  const int frames = motion.num_frames();
+  std::vector<Eigen::Vector2d> root_xy;
+  std::vector<double> yaw;
+  for (const Eigen::Matrix3Xd& p : motion.positions_m) {
+    root_xy.push_back(p.col(root).head<2>());
+    const Eigen::Vector2d left = (p.col(left_hip) - p.col(right_hip)).head<2>();
+    yaw.push_back(std::atan2(-left.x(), left.y()));
+  }
+  RetargetResult result;
+  result.segments = ClassifyGait(root_xy, yaw, motion.fps, options.gait);
+
+  // Base per frame: held still through a standing segment (a fixed stance), following the
+  // pelvis path while walking or turning.
+  std::vector<BasePose> bases(static_cast<size_t>(frames));
+  for (const GaitSegment& segment : result.segments) {
+    for (int f = segment.first_frame; f <= segment.last_frame; ++f) {
+      const int source = segment.mode == GaitMode::kStanding ? segment.first_frame : f;
+      BasePose& base = bases[static_cast<size_t>(f)];
+      base.position_m << root_xy[static_cast<size_t>(source)], options.standing_root_height_m;
+      base.orientation =
+          Eigen::AngleAxisd(yaw[static_cast<size_t>(source)], Eigen::Vector3d::UnitZ());
+    }
+  }
+  bool moving = false;
+  for (const GaitSegment& segment : result.segments) moving |= segment.mode != GaitMode::kStanding;
+  result.notes.push_back(moving ? "legs hold the standing stance in walking and turning segments "
+                                  "too; the base follows the pelvis path (assisted in the replay)"
+                                : "legs hold the standing stance");
+
+  IkOptions ik_options;
+  ik_options.joints = config.ik_joints;
+  const UpperBodyIk ik(model, ik_options);
+  const std::vector<double> lengths = RobotSegmentLengths(model, config);
+  const int root_marker = config.key_points.front().robot_marker;
+  // Where the root key point sits in the root link frame (the waist centre on humanoid58).
+  const Eigen::Vector3d p_root_marker = MarkerPosition(
+      model, ForwardKinematics(model, Eigen::Isometry3d::Identity(), model.default_positions()),
+      root_marker);
+
+  JointTrajectory& out = result.trajectory;
+  out.joint_names = model.position_names();
+  out.positions.resize(frames, model.num_positions());
+  out.source = motion.source;
+  Eigen::VectorXd q = model.default_positions();
+  std::vector<Eigen::Isometry3d> X_world_link;
+  std::vector<MarkerTarget> targets;
+  double sum_error = 0.0;
+  int count_error = 0;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Isometry3d X_world_root = bases[static_cast<size_t>(f)].ToIsometry();
+    const Eigen::Matrix3Xd adapted =
+        AdaptShape(human[static_cast<size_t>(f)], config, lengths, X_world_root * p_root_marker);
+    targets.clear();
+    for (size_t k = 0; k < config.key_points.size(); ++k) {
+      if (config.key_points[k].weight <= 0.0) continue;
+      targets.push_back({config.key_points[k].robot_marker,
+                         adapted.col(static_cast<Eigen::Index>(k)), config.key_points[k].weight});
+    }
+    // Warm-started from the previous frame; when that lands far off (a local minimum the arm
+    // twisted into), a second solve from the default pose usually finds the right basin.
+    IkResult solved = ik.Solve(X_world_root, targets, {}, q, q);
+    if (solved.max_error_m > kRestartError_m) {
+      IkResult fresh = ik.Solve(X_world_root, targets, {}, model.default_positions(), q);
+      if (fresh.rms_error_m < solved.rms_error_m) solved = std::move(fresh);
+    }
+    q = solved.q;
+    out.positions.row(f) = q.transpose();
+    out.times_s.push_back(f / motion.fps);
+
+    ForwardKinematics(model, X_world_root, q, &X_world_link);
+    double frame_sum = 0.0;
+    for (const MarkerTarget& target : targets) {
+      const double error =
+          (MarkerPosition(model, X_world_link, target.marker) - target.p_world).norm();
+      frame_sum += error;
+      result.max_error_m = std::max(result.max_error_m, error);
+    }
+    result.frame_error_m.push_back(
+        targets.empty() ? 0.0 : frame_sum / static_cast<double>(targets.size()));
+    sum_error += frame_sum;
+    count_error += static_cast<int>(targets.size());
+  }
+  result.mean_error_m = count_error > 0 ? sum_error / count_error : 0.0;
+  out.base_poses = std::move(bases);
+  if (options.fps > 0.0 && std::abs(options.fps - motion.fps) > 1e-9) {
+    out = Resample(out, options.fps);
+  }
+  return result;
+}
+
+}  // namespace rehearse::core
