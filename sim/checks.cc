@@ -39,8 +39,9 @@ void ValidateSafetyConfig(const core::SafetyConfig& config, const core::RobotMod
   if (!(replay.rate_hz > 0.0)) {
     throw std::invalid_argument("physics_replay.rate_hz: expected a rate > 0 Hz");
   }
-  if (replay.solver_iterations < 1) {
-    throw std::invalid_argument("physics_replay.solver_iterations: expected at least 1");
+  if (replay.solver_iterations < 1 || replay.assisted_solver_iterations < 1) {
+    throw std::invalid_argument(
+        "physics_replay.solver_iterations and assisted_solver_iterations: expected at least 1");
   }
   if (!(replay.stiffness_per_effort > 0.0) || replay.damping_s < 0.0) {
     throw std::invalid_argument(

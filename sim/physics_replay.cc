@@ -114,7 +114,8 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
 
   WorldOptions world_options;
   world_options.dt_s = 1.0 / params_.rate_hz;
-  world_options.solver_iterations = params_.solver_iterations;
+  world_options.solver_iterations =
+      assisted ? params_.assisted_solver_iterations : params_.solver_iterations;
   world_options.warm_start_contacts = true;
   World world(world_options);
   RobotBuildOptions build;
@@ -122,12 +123,17 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   build.self_collision = false;  // the self_collision check covers it, kinematically
   build.joint_limits = false;    // the joint_position check covers limits; here: dynamics
   // Explicit PD torques stiff enough to hold 55 kg on two ankles diverge on the light links
-  // (fingers, the small links between hip joints) at this step; the same PD law solved inside
-  // the constraint solver is unconditionally stable.
-  build.pd_mode = PdMode::kImplicit;
-  // Each step starts from the previous step's PD torque, so 20 solver iterations converge
-  // better than 50 cold ones (sim/robot_builder.h).
-  build.warm_start_implicit_pd = true;
+  // at this step. A robot standing free gets the contact-aware stable PD: it predicts the end
+  // of the step with the mass matrix and the stance feet held (sim/contact_stable_pd.h), so
+  // Bullet only solves the contacts. Its prediction knows nothing of the assisting base
+  // wrench, so an assisted replay solves the same PD law as warm-started constraint rows.
+  if (assisted) {
+    build.pd_mode = PdMode::kImplicit;
+    build.warm_start_implicit_pd = true;
+  } else {
+    build.pd_mode = PdMode::kStableContact;
+    for (int link : feet) build.support_links.push_back(model.link(link).name);
+  }
   std::vector<bool> tracked(static_cast<size_t>(model.num_positions()), true);
   if (params_.lock_fingers) {
     for (const std::string& finger : FingerJoints(model)) {

@@ -30,7 +30,8 @@ balance:
 
 physics_replay:
   rate_hz: 240.0                # fixed time step of 1/240 s
-  solver_iterations: 20         # warm-started; fewer than 15 lets the ankles sag
+  solver_iterations: 5          # standing free: contacts only (stable PD outside the solver)
+  assisted_solver_iterations: 20  # base on its own trajectory: PD rows in the solver too
   stiffness_per_effort: 20.0    # kp = this * effort limit: the limit is reached at 0.05 rad error
   damping_s: 0.05               # kd = this * kp
   settle_s: 0.5                 # hold the first frame this long before playing

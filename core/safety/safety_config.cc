@@ -41,6 +41,7 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, Field>>>> 
       {"physics_replay",
        {{"rate_hz", &pr.rate_hz},
         {"solver_iterations", &pr.solver_iterations},
+        {"assisted_solver_iterations", &pr.assisted_solver_iterations},
         {"stiffness_per_effort", &pr.stiffness_per_effort},
         {"damping_s", &pr.damping_s},
         {"settle_s", &pr.settle_s},

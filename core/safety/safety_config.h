@@ -54,9 +54,12 @@ struct SafetyConfig {
   } balance;
 
   struct PhysicsReplay {
-    /// Physics rate (Hz; the fixed time step is its inverse) and constraint-solver iterations.
+    /// Physics rate (Hz; the fixed time step is its inverse).
     double rate_hz = 240.0;
-    int solver_iterations = 20;
+    /// Constraint-solver iterations for a robot standing free (the solver sees only contacts)
+    /// and for one whose base is assisted along its trajectory (PD rows in the solver too).
+    int solver_iterations = 5;
+    int assisted_solver_iterations = 20;
     /// PD gains: kp_i = stiffness_per_effort · effort_limit_i (1/rad: the effort limit is
     /// reached at 1/stiffness_per_effort rad of error), kd_i = damping_s · kp_i.
     double stiffness_per_effort = 20.0;
