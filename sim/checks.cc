@@ -25,16 +25,7 @@ void ValidateSafetyConfig(const core::SafetyConfig& config, const core::RobotMod
   core::ValidateJointOverrides(config.joint_acceleration.overrides, model,
                                "joint_acceleration.overrides");
   FindFootLinks(model, LinkHulls(model), config.ground.foot_links);
-  for (const std::string& pair : config.self_collision.allowed_pairs) {
-    const size_t bar = pair.find('|');
-    const bool known = bar != std::string::npos && model.FindLink(pair.substr(0, bar)) >= 0 &&
-                       model.FindLink(pair.substr(bar + 1)) >= 0;
-    if (!known) {
-      throw std::invalid_argument("self_collision.allowed_pairs: '" + pair +
-                                  "' is not 'link_a|link_b' of two links of robot '" +
-                                  model.name() + "'");
-    }
-  }
+  ParseLinkPairs(config.self_collision.allowed_pairs, &model);
   const auto& replay = config.physics_replay;
   if (!(replay.rate_hz > 0.0)) {
     throw std::invalid_argument("physics_replay.rate_hz: expected a rate > 0 Hz");

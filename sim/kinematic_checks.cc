@@ -27,29 +27,33 @@ core::CheckOutcome Finish(std::string_view name, core::ViolationCollector* colle
 
 }  // namespace
 
-SelfCollisionCheck::SelfCollisionCheck(core::SafetyConfig::SelfCollision params)
-    : params_(std::move(params)) {
-  for (const std::string& pair : params_.allowed_pairs) {
+std::vector<std::pair<std::string, std::string>> ParseLinkPairs(
+    const std::vector<std::string>& pairs, const core::RobotModel* model) {
+  std::vector<std::pair<std::string, std::string>> parsed;
+  for (const std::string& pair : pairs) {
     const size_t bar = pair.find('|');
     if (bar == std::string::npos || bar == 0 || bar + 1 == pair.size()) {
       throw std::invalid_argument(
           "self_collision.allowed_pairs: expected 'link_a|link_b', found '" + pair + "'");
     }
-    allowed_.emplace_back(pair.substr(0, bar), pair.substr(bar + 1));
+    parsed.emplace_back(pair.substr(0, bar), pair.substr(bar + 1));
+    for (const std::string& link : {parsed.back().first, parsed.back().second}) {
+      if (model != nullptr && model->FindLink(link) < 0) {
+        throw std::invalid_argument("self_collision.allowed_pairs: '" + link +
+                                    "' is not a link of robot '" + model->name() + "'");
+      }
+    }
   }
+  return parsed;
 }
+
+SelfCollisionCheck::SelfCollisionCheck(core::SafetyConfig::SelfCollision params)
+    : params_(std::move(params)), allowed_(ParseLinkPairs(params_.allowed_pairs)) {}
 
 core::CheckOutcome SelfCollisionCheck::Run(const core::MotionInput& input) const {
   const core::RobotModel& model = input.model;
   const core::BoundTrajectory& motion = input.motion;
-  for (const auto& [a, b] : allowed_) {
-    for (const std::string& link : {a, b}) {
-      if (model.FindLink(link) < 0) {
-        throw std::invalid_argument("self_collision.allowed_pairs: '" + link +
-                                    "' is not a link of robot '" + model.name() + "'");
-      }
-    }
-  }
+  ParseLinkPairs(params_.allowed_pairs, &model);
   WorldOptions world_options;
   world_options.ground = false;
   World world(world_options);

@@ -5,6 +5,11 @@
 
 namespace rehearse::sim {
 
+/// Parses "link_a|link_b" pairs (self_collision.allowed_pairs). With a model, both names must
+/// be links of it. Throws std::invalid_argument naming the key and the pair.
+std::vector<std::pair<std::string, std::string>> ParseLinkPairs(
+    const std::vector<std::string>& pairs, const core::RobotModel* model = nullptr);
+
 /// `self_collision`: replays the motion kinematically in Bullet (no dynamics) and reports
 /// every pair of links whose penetration exceeds the tolerance. Pairs where one link is the
 /// nearest ancestor with geometry of the other never count (sim/robot_builder.h), nor the

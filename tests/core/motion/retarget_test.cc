@@ -7,21 +7,13 @@
 
 #include "core/robot/kinematics.h"
 #include "core/robot/urdf_loader.h"
+#include "tests/core/motion/humanoid58_fixture.h"
 
 namespace rehearse::core {
 namespace {
 
-const std::string kRobotDir = std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58";
-
-const RobotModel& Humanoid() {
-  static const auto loaded = LoadRobotModel(kRobotDir + "/humanoid58.urdf");
-  return *loaded.model;
-}
-
-const RetargetConfig& Config() {
-  static const RetargetConfig config = LoadRetargetConfig(kRobotDir + "/retarget.yaml", Humanoid());
-  return config;
-}
+const RobotModel& Humanoid() { return testing::Humanoid58(); }
+const RetargetConfig& Config() { return testing::Humanoid58RetargetConfig(); }
 
 // A "human" that is the robot itself: a slow two-arm gesture by humanoid58's own FK, written
 // as a skeleton with the HumanML3D joint names the built-in map expects.

@@ -11,23 +11,15 @@
 #include "core/motion/npy_reader.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/urdf_loader.h"
+#include "tests/core/motion/humanoid58_fixture.h"
 
 namespace rehearse::core {
 namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kRobotDir = std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58";
-
-const RobotModel& Humanoid() {
-  static const auto loaded = LoadRobotModel(kRobotDir + "/humanoid58.urdf");
-  return *loaded.model;
-}
-
-const RetargetConfig& Config() {
-  static const RetargetConfig config = LoadRetargetConfig(kRobotDir + "/retarget.yaml", Humanoid());
-  return config;
-}
+const RobotModel& Humanoid() { return testing::Humanoid58(); }
+const RetargetConfig& Config() { return testing::Humanoid58RetargetConfig(); }
 
 std::string ConfigError(const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" +
