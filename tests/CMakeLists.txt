@@ -26,6 +26,7 @@ rehearse_add_test_dir(core/safety unit rehearse_core)
 rehearse_add_test_dir(core/motion unit rehearse_core)
 rehearse_add_test_dir(sim sim rehearse_sim)
 rehearse_add_test_dir(core/backend unit rehearse_core)
+rehearse_add_test_dir(hardware/joint_controller hardware rehearse_hardware rehearse_sim)
 rehearse_add_test_dir(apps unit rehearse_core nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(${REHEARSE_LAST_TEST_TARGET} rehearse)
