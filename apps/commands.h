@@ -13,6 +13,13 @@ void AddValidateCommand(CLI::App& app);
 /// `rehearse retarget INPUT -o OUT.csv`: human motion → robot joint trajectory.
 void AddRetargetCommand(CLI::App& app);
 
+/// `rehearse play MOTION --backend sim|udp://HOST:PORT`: gate, governor, player, summary.
+void AddPlayCommand(CLI::App& app);
+
+/// `rehearse emulate joints --listen HOST:PORT`: the joint-controller emulator; `emulate` is
+/// the `emulate` subcommand.
+void AddEmulateJointsCommand(CLI::App& emulate);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

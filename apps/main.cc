@@ -16,6 +16,12 @@ int main(int argc, char** argv) {
   rehearse::apps::AddInfoCommand(app);
   rehearse::apps::AddValidateCommand(app);
   rehearse::apps::AddRetargetCommand(app);
+  rehearse::apps::AddPlayCommand(app);
+  // `rehearse emulate`: device emulators, one sub-subcommand each (the face board's is added
+  // where it lives; this minimal parent is what the joint emulator needs on its own).
+  CLI::App* emulate = app.add_subcommand("emulate", "Run a device emulator until Ctrl-C");
+  emulate->require_subcommand(1);
+  rehearse::apps::AddEmulateJointsCommand(*emulate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -172,9 +172,13 @@ BackendStatus Governor::Start(double time_s) {
     error_ = backend_.last_error();
     return status;
   }
+  // A joint measured at its limit may read a hair beyond it (encoder noise, float32): only a
+  // position further out than the margin is refused.
   const Eigen::VectorXd& latched = backend_.latched_positions();
+  const double tolerance = std::max(options_.position_margin, 1e-6);
   for (Eigen::Index i = 0; i < latched.size(); ++i) {
-    if (!(latched[i] >= limits_.lower[i] && latched[i] <= limits_.upper[i])) {
+    if (!(latched[i] >= limits_.lower[i] - tolerance &&
+          latched[i] <= limits_.upper[i] + tolerance)) {
       error_ = "joint '" + backend_.joint_names()[static_cast<size_t>(i)] + "' is at " +
                std::to_string(latched[i]) + ", outside its limits [" +
                std::to_string(limits_.lower[i]) + ", " + std::to_string(limits_.upper[i]) + "]";

@@ -145,8 +145,8 @@ class Governor {
 
   /// Configures the backend if needed and activates it at `time_s`; the first command starts
   /// at the latched positions (clamped into the position band). kRefused before Admit() cleared
-  /// a motion; kOutOfLimits when a latched position lies outside the hard limits (the backend
-  /// is deactivated again); the backend's status when it fails.
+  /// a motion; kOutOfLimits when a latched position lies outside the hard limits by more than
+  /// the position margin (the backend is deactivated again); the backend's status when it fails.
   BackendStatus Start(double time_s);
 
   /// One control cycle at `time_s`: reads the backend, runs the watchdog and fault checks,

@@ -75,6 +75,8 @@ class Player {
   double duration_s() const { return times_s_.back() - times_s_.front(); }
   double period_s() const { return 1.0 / options_.rate_hz; }
   const PlayerTiming& timing() const { return timing_; }
+  /// The time passed to the last Cycle() (s).
+  double last_time_s() const { return last_now_s_; }
   /// Frames (motion rows) passed so far.
   int frames_played() const { return frames_played_; }
   int num_frames() const { return static_cast<int>(times_s_.size()); }

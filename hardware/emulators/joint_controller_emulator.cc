@@ -1,5 +1,6 @@
 #include "hardware/emulators/joint_controller_emulator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -72,15 +73,19 @@ void JointControllerEmulator::Serve(const std::function<bool()>& keep_running) {
   Eigen::VectorXd q, v, effort;
   uint32_t model_fault = 0;
 
+  // Steps the model toward the wall clock, a few steps at a time so that datagrams are
+  // answered between them; a model that falls further behind than max_lag_s skips ahead.
   const auto advance = [&] {
     const auto due = static_cast<int64_t>(std::floor(elapsed_s() / step_s));
-    int64_t todo = due - steps_done;
-    if (todo > options_.max_steps_per_wake) {
+    int64_t behind = due - steps_done;
+    const auto max_lag = static_cast<int64_t>(std::ceil(options_.max_lag_s / step_s));
+    if (behind > max_lag) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       ++stats_.overruns;
-      steps_done += todo - options_.max_steps_per_wake;
-      todo = options_.max_steps_per_wake;
+      steps_done += behind - max_lag;
+      behind = max_lag;
     }
+    const int64_t todo = std::min<int64_t>(behind, options_.max_steps_per_wake);
     for (int64_t s = 0; s < todo; ++s) {
       if (!model_->Advance()) model_fault = joint_protocol::kFaultModel;
     }
@@ -89,11 +94,13 @@ void JointControllerEmulator::Serve(const std::function<bool()>& keep_running) {
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.model_steps += todo;
     }
+    return behind > todo;  // still behind
   };
 
+  bool behind = false;
   while (keep_running()) {
-    const bool readable = socket_.WaitReadable(1);
-    advance();
+    const bool readable = socket_.WaitReadable(behind ? 0 : 1);
+    behind = advance();
     const double now_s = elapsed_s();
     if (first_host_s && !host_timed_out && now_s - last_host_s > options_.host_timeout_s) {
       // Host silent: hold where the joints are.

@@ -33,9 +33,11 @@ struct JointEmulatorOptions {
   /// Report joint_protocol::kFaultModel this long (s) after the first host message (negative:
   /// never).
   double fault_after_s = -1.0;
-  /// Most model steps taken at one wake-up; a model slower than real time falls behind and
-  /// skips the rest (counted as overruns).
-  int max_steps_per_wake = 200;
+  /// Most model steps taken between two looks at the socket (replies wait at most this long).
+  int max_steps_per_wake = 2;
+  /// A model slower than real time that falls further behind the wall clock than this (s)
+  /// skips ahead (counted as overruns).
+  double max_lag_s = 0.05;
 };
 
 /// What the emulator saw and did.

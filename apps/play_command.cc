@@ -1,0 +1,321 @@
+// `rehearse play`: the safety gate, then the motion through the governor to a backend.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/robot_options.h"
+#include "core/backend/echo_backend.h"
+#include "core/backend/governor.h"
+#include "core/backend/player.h"
+#include "core/safety/gate.h"
+#include "core/safety/safety_config.h"
+#include "core/trajectory/joint_trajectory.h"
+#include "hardware/joint_controller/control_loop.h"
+#include "hardware/joint_controller/udp_joint_backend.h"
+#include "sim/checks.h"
+#include "sim/sim_backend.h"
+
+namespace rehearse::apps {
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void OnStopSignal(int signal_number) { g_stop_signal = signal_number; }
+
+// Installs SIGINT/SIGTERM handlers for the life of the object and restores the old ones.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+struct PlayArgs {
+  std::string motion;
+  std::string backend;
+  std::string robot = DefaultRobotPath();
+  RobotFlags robot_flags;
+  double rate_hz = 500.0;
+  bool realtime = false;
+  bool dry_run = false;
+  bool force = false;
+  std::string config;
+  std::vector<std::string> checks;
+  double margin_rad = 0.02;
+  double watchdog_ms = 100.0;
+  double hold_s = 0.5;
+  bool ignore_unknown_joints = false;
+  bool no_progress = false;
+};
+
+// The backend named by --backend, or an error for one this build does not have.
+enum class BackendKind { kSim, kUdp };
+
+BackendKind ParseBackend(const std::string& spec) {
+  if (spec == "sim") return BackendKind::kSim;
+  if (spec.rfind("udp://", 0) == 0) {
+    (void)hardware::ParseUdpUrl(spec);  // throws with the reason
+    return BackendKind::kUdp;
+  }
+  if (spec.rfind("serial:", 0) == 0 || spec.rfind("maestro:", 0) == 0) {
+    throw std::invalid_argument("--backend '" + spec +
+                                "': the face-board backends (serial:, maestro:) are not "
+                                "available in this build yet");
+  }
+  throw std::invalid_argument("--backend: expected sim or udp://HOST:PORT, found '" + spec + "'");
+}
+
+std::string FirstViolation(const core::Verdict& verdict) {
+  const core::Violation* v = verdict.first_violation();
+  if (v == nullptr) return "";
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), "%s at %.2f s: %s%s%s %.3g %s (limit %.3g)",
+                v->check.c_str(), v->time_s, v->subject.c_str(), v->what.empty() ? "" : " ",
+                v->what.c_str(), v->value, v->unit.c_str(), v->limit);
+  return buffer;
+}
+
+std::string_view PhaseName(core::PlayerPhase phase) {
+  switch (phase) {
+    case core::PlayerPhase::kRampIn:
+      return "ramp-in";
+    case core::PlayerPhase::kPlaying:
+      return "playing";
+    case core::PlayerPhase::kHolding:
+      return "holding";
+    case core::PlayerPhase::kDone:
+      return "done";
+    case core::PlayerPhase::kStopped:
+      return "stopped";
+  }
+  return "";
+}
+
+// Device-side faults seen so far: failed reads and writes, fault reports, link losses.
+int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend* udp) {
+  int64_t faults = g.read_failures + g.write_failures + g.fault_reads;
+  if (udp != nullptr) {
+    const hardware::UdpLinkStats& link = udp->link_stats();
+    faults += link.missing_replies + link.reordered_replies + link.bad_packets;
+  }
+  return faults;
+}
+
+int RunPlay(const PlayArgs& args) {
+  const BackendKind kind = ParseBackend(args.backend);
+  const std::string extension = std::filesystem::path(args.motion).extension().string();
+  if (extension == ".npy" || extension == ".bvh") {
+    throw std::invalid_argument(args.motion +
+                                ": a human motion; retarget it to the robot first (rehearse "
+                                "retarget " +
+                                args.motion + " -o motion.csv)");
+  }
+  core::SafetyConfig config;
+  if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
+  const core::LoadedRobot loaded = args.robot_flags.Load(args.robot);
+  const core::RobotModel& model = *loaded.model;
+  try {
+    sim::ValidateSafetyConfig(config, model);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
+                             e.what());
+  }
+  const core::JointTrajectory trajectory = core::ReadTrajectory(args.motion);
+  core::BindOptions bind;
+  bind.ignore_unknown_joints = args.ignore_unknown_joints;
+  const core::BoundTrajectory bound = core::BindTrajectory(trajectory, model, bind);
+
+  // 1. The safety gate.
+  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), args.checks));
+  std::printf("robot %s (%d DoF), motion %s: %d frames, %.2f s\n", model.name().c_str(),
+              model.num_positions(), args.motion.c_str(), bound.num_frames(),
+              trajectory.duration_s());
+  std::fflush(stdout);
+  const core::Verdict verdict = gate.Run({model, bound});
+  if (verdict.passed) {
+    std::printf("safety gate: pass (%zu checks, %.2f s)\n", verdict.checks.size(), verdict.seconds);
+  } else {
+    std::printf("safety gate: FAIL: %s\n", FirstViolation(verdict).c_str());
+  }
+  std::fflush(stdout);
+
+  // 2. Backend, governor and player.
+  const std::vector<std::string> joints = model.position_names();
+  std::unique_ptr<core::Backend> backend;
+  hardware::UdpJointBackend* udp = nullptr;
+  const bool realtime = args.realtime || (kind == BackendKind::kUdp && !args.dry_run);
+  if (args.dry_run) {
+    backend = std::make_unique<core::EchoBackend>(joints, model.default_positions());
+  } else if (kind == BackendKind::kSim) {
+    sim::SimJointDeviceOptions sim_options;
+    sim_options.dt_s = 1.0 / args.rate_hz / 2.0;
+    backend = std::make_unique<sim::SimBackend>(model, joints, sim_options);
+  } else {
+    auto udp_backend = std::make_unique<hardware::UdpJointBackend>(args.backend, joints);
+    udp = udp_backend.get();
+    backend = std::move(udp_backend);
+  }
+  core::GovernorOptions governor_options;
+  governor_options.period_s = 1.0 / args.rate_hz;
+  governor_options.position_margin = args.margin_rad;
+  governor_options.watchdog_timeout_s = args.watchdog_ms / 1000.0;
+  core::Governor governor(*backend, core::JointLimitsFromModel(model, joints, config),
+                          governor_options);
+  core::Player player(bound.times_s, bound.q, governor,
+                      {.rate_hz = args.rate_hz, .hold_s = args.hold_s});
+  if (governor.Admit(verdict.passed, args.force) != core::BackendStatus::kOk) {
+    std::printf("refused: the motion failed the safety gate (--force plays it anyway)\n");
+    return 1;
+  }
+  if (!verdict.passed) std::printf("warning: playing a motion that failed the gate (--force)\n");
+  std::printf("playing on %s%s at %.0f Hz%s\n", args.dry_run ? "a dry run of " : "",
+              args.backend.c_str(), args.rate_hz,
+              realtime ? " in real time" : " (faster than real time)");
+  std::fflush(stdout);
+
+  const StopSignals signals;
+  const core::BackendStatus start = governor.Start(0.0);
+  if (start != core::BackendStatus::kOk) {
+    throw std::runtime_error("cannot start " + backend->description() + ": " +
+                             std::string(core::BackendStatusName(start)) +
+                             (governor.last_error().empty() ? "" : ": " + governor.last_error()));
+  }
+  const bool show_progress = !args.no_progress && ::isatty(STDERR_FILENO) != 0;
+  const auto progress_every = static_cast<int64_t>(std::max(1.0, args.rate_hz / 10.0));
+  hardware::ControlLoopHooks hooks;
+  hooks.stop_requested = [] { return g_stop_signal != 0; };
+  hooks.on_cycle = [&](const core::Player& p, const core::Governor& g) {
+    if (!show_progress || p.timing().cycles % progress_every != 0) return;
+    constexpr int kWidth = 30;
+    const double fraction = p.duration_s() > 0 ? p.motion_time_s() / p.duration_s() : 1.0;
+    const int filled = static_cast<int>(fraction * kWidth);
+    std::fprintf(stderr, "\r[%s%s] %6.2f/%.2f s %-8s sent %lld  late %lld  faults %lld   ",
+                 std::string(static_cast<size_t>(filled), '#').c_str(),
+                 std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), p.motion_time_s(),
+                 p.duration_s(), std::string(PhaseName(p.phase())).c_str(),
+                 static_cast<long long>(g.stats().commands_sent),
+                 static_cast<long long>(p.timing().late_cycles),
+                 static_cast<long long>(FaultCount(g.stats(), udp)));
+    std::fflush(stderr);
+  };
+  hardware::ControlLoopOptions loop;
+  loop.realtime = realtime;
+  (void)hardware::RunControlLoop(player, governor, loop, hooks);
+  if (show_progress) std::fprintf(stderr, "\n");
+  const core::GovernorStats stats = governor.stats();
+  const core::StopCause cause = governor.stop_cause();
+  const core::BackendStatus finish = governor.Finish();
+
+  // 3. Summary.
+  const core::PlayerTiming& timing = player.timing();
+  std::printf("\n%s: %d/%d motion frames, %.2f s of %.2f s\n",
+              player.phase() == core::PlayerPhase::kDone ? "done" : "stopped",
+              player.frames_played(), player.num_frames(), player.motion_time_s(),
+              player.duration_s());
+  std::printf("frames sent    %lld (%lld write failures)\n",
+              static_cast<long long>(stats.commands_sent),
+              static_cast<long long>(stats.write_failures));
+  std::printf("late cycles    %lld of %lld (period > %.1f ms)\n",
+              static_cast<long long>(timing.late_cycles), static_cast<long long>(timing.cycles),
+              1.5e3 / args.rate_hz);
+  std::printf("max jitter     %.3f ms (rms %.3f ms)\n", timing.max_jitter_s * 1e3,
+              timing.rms_jitter_s() * 1e3);
+  std::printf("faults         %lld (read failures %lld, stale reads %lld, device faults %lld)\n",
+              static_cast<long long>(FaultCount(stats, udp)),
+              static_cast<long long>(stats.read_failures),
+              static_cast<long long>(stats.stale_reads), static_cast<long long>(stats.fault_reads));
+  if (udp != nullptr) {
+    const hardware::UdpLinkStats& link = udp->link_stats();
+    std::printf(
+        "link           %lld replies, %lld missing, %lld late, %lld reordered, %lld bad; "
+        "round trip max %.3f ms\n",
+        static_cast<long long>(link.replies), static_cast<long long>(link.missing_replies),
+        static_cast<long long>(link.late_replies), static_cast<long long>(link.reordered_replies),
+        static_cast<long long>(link.bad_packets), link.max_round_trip_s * 1e3);
+  }
+  std::printf("limited        %lld position clamps, %lld speed-limited, %lld accel-limited\n",
+              static_cast<long long>(stats.position_clamps),
+              static_cast<long long>(stats.velocity_limited),
+              static_cast<long long>(stats.acceleration_limited));
+  std::printf("safe stops     %lld%s%s\n", static_cast<long long>(stats.safe_stops),
+              cause == core::StopCause::kNone ? "" : " (",
+              cause == core::StopCause::kNone
+                  ? ""
+                  : (std::string(core::StopCauseName(cause)) + ")").c_str());
+  if (finish != core::BackendStatus::kOk) {
+    std::printf("warning: deactivating %s: %s\n", backend->description().c_str(),
+                std::string(core::BackendStatusName(finish)).c_str());
+  }
+  return player.phase() == core::PlayerPhase::kDone ? 0 : 1;
+}
+
+}  // namespace
+
+void AddPlayCommand(CLI::App& app) {
+  auto args = std::make_shared<PlayArgs>();
+  CLI::App* command = app.add_subcommand(
+      "play",
+      "Play a motion on a backend: the safety gate first, then the motion through the governor "
+      "(limits with margin, speed and acceleration limits, ramp-in, safe stop on Ctrl-C, "
+      "watchdog and device faults). Exit code 0: played to the end; 1: refused by the gate or "
+      "ended by a safe stop; 2: bad input, or the device could not be started.");
+  command->add_option("MOTION", args->motion, "Joint trajectory (.csv or .json)")->required();
+  command->add_option("--backend", args->backend, "sim or udp://HOST:PORT")->required();
+  command->add_option("--robot", args->robot, "Robot URDF")->default_str(args->robot);
+  args->robot_flags.Add(command);
+  command->add_option("--rate", args->rate_hz, "Control rate (Hz)")
+      ->default_val(args->rate_hz)
+      ->check(CLI::Range(1.0, 2000.0));
+  command->add_flag("--realtime", args->realtime,
+                    "Pace the sim in real time (udp:// backends always run in real time)");
+  command->add_flag("--dry-run", args->dry_run,
+                    "Run the gate, governor and player without opening the device");
+  command->add_flag("--force", args->force, "Play even when the motion fails the safety gate");
+  command->add_option("--config", args->config, "Safety parameters YAML (see validate)");
+  command->add_option("--checks", args->checks, "Only these gate checks (comma-separated)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  command
+      ->add_option("--margin", args->margin_rad,
+                   "Commands stay this far inside every position limit (rad or m)")
+      ->default_val(args->margin_rad)
+      ->check(CLI::Range(0.0, 1.0));
+  command
+      ->add_option("--watchdog-ms", args->watchdog_ms,
+                   "Safe stop when the device sends no fresh state for this long (ms)")
+      ->default_val(args->watchdog_ms)
+      ->check(CLI::Range(1.0, 10000.0));
+  command->add_option("--hold", args->hold_s, "Hold the last frame this long (s)")
+      ->default_val(args->hold_s)
+      ->check(CLI::Range(0.0, 60.0));
+  command->add_flag("--ignore-unknown-joints", args->ignore_unknown_joints,
+                    "Drop motion columns naming joints the robot does not have");
+  command->add_flag("--no-progress", args->no_progress, "Never draw the progress line");
+  command->callback(
+      [args] { SetSelected([args] { return ReportErrors([args] { return RunPlay(*args); }); }); });
+}
+
+}  // namespace rehearse::apps

@@ -1,0 +1,268 @@
+// `rehearse play` and `rehearse emulate joints` as a user runs them: the real binary, the real
+// emulator process, UDP on 127.0.0.1 with an ephemeral port, signals.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace rehearse::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string Binary() { return std::string(REHEARSE_BINARY_DIR) + "/bin/rehearse"; }
+std::string Examples() { return std::string(REHEARSE_ASSET_DIR) + "/motions/examples"; }
+std::string Arm() {
+  // tests/apps/testdata → tests/hardware/joint_controller/testdata (lexically: the first need not
+  // exist).
+  return (fs::path(REHEARSE_TESTDATA_DIR).parent_path().parent_path() / "hardware" /
+          "joint_controller" / "testdata" / "arm3.urdf")
+      .string();
+}
+constexpr const char* kArmChecks = "--checks joint_position,joint_velocity,joint_acceleration";
+
+// A child process with its stdout and stderr on one pipe.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], STDOUT_FILENO);
+      ::dup2(fds[1], STDERR_FILENO);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // Reads output until `pattern` matches or `timeout_ms` passes; returns the match's group 1.
+  std::string WaitFor(const std::regex& pattern, int timeout_ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    std::smatch match;
+    while (!std::regex_search(output_, match, pattern)) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0 || !ReadSome(static_cast<int>(left))) return "";
+    }
+    return match.size() > 1 ? match[1].str() : match[0].str();
+  }
+  void Signal(int signal_number) { ::kill(pid_, signal_number); }
+  // Waits for exit (killing it after timeout_ms) and returns its exit code (-1 if killed).
+  int Wait(int timeout_ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    int status = 0;
+    while (::waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        reaped_ = true;
+        return -1;
+      }
+      ReadSome(10);
+    }
+    reaped_ = true;
+    while (ReadSome(0)) {
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  const std::string& output() const { return output_; }
+
+ private:
+  bool ReadSome(int timeout_ms) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return false;
+    std::array<char, 4096> buffer{};
+    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+    if (n <= 0) return false;
+    output_.append(buffer.data(), static_cast<size_t>(n));
+    return true;
+  }
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool reaped_ = false;
+  std::string output_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+RunResult Rehearse(const std::vector<std::string>& args, int timeout_ms = 60000) {
+  std::vector<std::string> argv = {Binary()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Child child(argv);
+  RunResult run;
+  run.exit_code = child.Wait(timeout_ms);
+  run.output = child.output();
+  return run;
+}
+
+std::vector<std::string> Split(const std::string& text) {
+  std::vector<std::string> words;
+  std::string word;
+  for (char c : text) {
+    if (c == ' ') {
+      if (!word.empty()) words.push_back(word);
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  if (!word.empty()) words.push_back(word);
+  return words;
+}
+
+class PlayCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / "play_command_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  // An arm motion `duration_s` long at 50 frames/s.
+  std::string ArmMotion(double duration_s) {
+    const fs::path path = dir_ / "arm.csv";
+    std::ofstream out(path);
+    out << "time,shoulder,elbow,slide\n";
+    for (int f = 0; f <= static_cast<int>(duration_s * 50); ++f) {
+      const double t = f / 50.0;
+      out << t << "," << 0.5 * std::sin(t) << "," << -0.3 * std::sin(2 * t) << ",0.02\n";
+    }
+    return path.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(PlayCommandTest, HelpAndUsageErrors) {
+  const RunResult help = Rehearse({"play", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.output, HasSubstr("--backend"));
+  EXPECT_THAT(help.output, HasSubstr("--dry-run"));
+  EXPECT_EQ(Rehearse({"play", Examples() + "/wave.csv"}).exit_code, 2);  // no --backend
+  const RunResult bad = Rehearse({"play", Examples() + "/wave.csv", "--backend", "tcp://x:1"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("expected sim or udp://HOST:PORT, found 'tcp://x:1'"));
+  const RunResult serial =
+      Rehearse({"play", Examples() + "/wave.csv", "--backend", "serial:/dev/x"});
+  EXPECT_EQ(serial.exit_code, 2);
+  EXPECT_THAT(serial.output, HasSubstr("not available in this build yet"));
+  const RunResult port = Rehearse({"play", Examples() + "/wave.csv", "--backend", "udp://h:99999"});
+  EXPECT_EQ(port.exit_code, 2);
+  EXPECT_THAT(port.output, HasSubstr("expected a port 0-65535"));
+  const RunResult missing = Rehearse({"play", (dir_ / "none.csv").string(), "--backend", "sim"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("none.csv: cannot open"));
+}
+
+TEST_F(PlayCommandTest, PlaysAPassingMotionOnSim) {
+  const RunResult run = Rehearse({"play", Examples() + "/wave.csv", "--backend", "sim"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("safety gate: pass"));
+  EXPECT_THAT(run.output, HasSubstr("done: 151/151 motion frames"));
+  EXPECT_THAT(run.output, HasSubstr("safe stops     0"));
+  EXPECT_THAT(run.output, HasSubstr("late cycles    0"));
+}
+
+TEST_F(PlayCommandTest, RefusesAFailingMotionUnlessForced) {
+  const std::string motion = Examples() + "/head_past_limit.csv";
+  const RunResult refused = Rehearse({"play", motion, "--backend", "sim"});
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("safety gate: FAIL: joint_position"));
+  EXPECT_THAT(refused.output, HasSubstr("refused"));
+  EXPECT_THAT(refused.output, ::testing::Not(HasSubstr("frames sent")));
+  const RunResult forced = Rehearse({"play", motion, "--backend", "sim", "--force", "--dry-run"});
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_THAT(forced.output, HasSubstr("playing on a dry run of sim"));
+  // The governor held the head inside its limits.
+  EXPECT_THAT(forced.output, ::testing::ContainsRegex("limited +[1-9][0-9]* position clamps"));
+}
+
+TEST_F(PlayCommandTest, DryRunOfUdpOpensNoDevice) {
+  // Nothing listens on port 9 of loopback (discard); a dry run never sends there.
+  const RunResult run =
+      Rehearse({"play", ArmMotion(0.5), "--backend", "udp://127.0.0.1:9", "--robot", Arm(),
+                "--dry-run", "--checks", "joint_position,joint_velocity,joint_acceleration"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("playing on a dry run of udp://127.0.0.1:9"));
+  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("link ")));
+}
+
+TEST_F(PlayCommandTest, PlaysThroughTheJointEmulatorProcess) {
+  Child emulator({Binary(), "emulate", "joints", "--listen", "127.0.0.1:0", "--robot", Arm(),
+                  "--model", "bullet"});
+  const std::string port =
+      emulator.WaitFor(std::regex("listening on udp://127\\.0\\.0\\.1:([0-9]+)"), 10000);
+  ASSERT_FALSE(port.empty()) << emulator.output();
+  std::vector<std::string> args = {
+      "play",    ArmMotion(1.0), "--backend",     "udp://127.0.0.1:" + port,
+      "--robot", Arm(),          "--watchdog-ms", "500"};
+  for (const std::string& w : Split(kArmChecks)) args.push_back(w);
+  const RunResult run = Rehearse(args);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("in real time"));
+  EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies, 0 missing"));
+  emulator.Signal(SIGTERM);
+  EXPECT_EQ(emulator.Wait(5000), 0);
+  EXPECT_THAT(emulator.output(), ::testing::ContainsRegex("stopped: [1-9][0-9]* commands"));
+}
+
+TEST_F(PlayCommandTest, NoDeviceIsAClearError) {
+  std::vector<std::string> args = {"play",    ArmMotion(0.5), "--backend", "udp://127.0.0.1:9",
+                                   "--robot", Arm()};
+  for (const std::string& w : Split(kArmChecks)) args.push_back(w);
+  const RunResult run = Rehearse(args);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("cannot start udp://127.0.0.1:9"));
+}
+
+TEST_F(PlayCommandTest, SigintStopsSafely) {
+  std::vector<std::string> args = {Binary(), "play",       ArmMotion(20.0), "--backend",
+                                   "sim",    "--realtime", "--robot",       Arm()};
+  for (const std::string& w : Split(kArmChecks)) args.push_back(w);
+  Child play(args);
+  ASSERT_FALSE(play.WaitFor(std::regex("playing on sim"), 20000).empty()) << play.output();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  play.Signal(SIGINT);
+  EXPECT_EQ(play.Wait(10000), 1);
+  EXPECT_THAT(play.output(), HasSubstr("safe stops     1 (requested)"));
+  EXPECT_THAT(play.output(), HasSubstr("stopped: "));
+}
+
+}  // namespace
+}  // namespace rehearse::apps
