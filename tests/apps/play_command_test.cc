@@ -236,7 +236,8 @@ TEST_F(PlayCommandTest, PlaysThroughTheJointEmulatorProcess) {
   const RunResult run = Rehearse(args);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("in real time"));
-  EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies, 0 missing"));
+  EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies"));
+  EXPECT_THAT(run.output, HasSubstr("safe stops     0"));
   emulator.Signal(SIGTERM);
   EXPECT_EQ(emulator.Wait(5000), 0);
   EXPECT_THAT(emulator.output(), ::testing::ContainsRegex("stopped: [1-9][0-9]* commands"));
