@@ -1,8 +1,11 @@
 // `rehearse play` and `rehearse emulate joints` as a user runs them: the real binary, the real
 // emulator process, UDP on 127.0.0.1 with an ephemeral port, signals.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -188,6 +191,30 @@ TEST_F(PlayCommandTest, HelpAndUsageErrors) {
   const RunResult missing = Rehearse({"play", (dir_ / "none.csv").string(), "--backend", "sim"});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.output, HasSubstr("none.csv: cannot open"));
+}
+
+TEST_F(PlayCommandTest, EmulateJointsRefusesBadFlags) {
+  EXPECT_EQ(Rehearse({"emulate"}).exit_code, 2);
+  const RunResult listen = Rehearse({"emulate", "joints", "--listen", "nonsense"});
+  EXPECT_EQ(listen.exit_code, 2);
+  EXPECT_THAT(listen.output, HasSubstr("--listen: expected HOST:PORT"));
+  const RunResult model =
+      Rehearse({"emulate", "joints", "--listen", "127.0.0.1:0", "--model", "spring"});
+  EXPECT_EQ(model.exit_code, 2);
+  EXPECT_THAT(model.output, HasSubstr("--model: expected first-order or bullet, found 'spring'"));
+  // A port this test holds.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof(address);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string held = "127.0.0.1:" + std::to_string(ntohs(address.sin_port));
+  const RunResult taken = Rehearse({"emulate", "joints", "--listen", held});
+  ::close(fd);
+  EXPECT_EQ(taken.exit_code, 2);
+  EXPECT_THAT(taken.output, HasSubstr("cannot bind " + held));
 }
 
 TEST_F(PlayCommandTest, PlaysAPassingMotionOnSim) {
