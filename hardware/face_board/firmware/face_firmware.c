@@ -152,6 +152,7 @@ static void handle_config(face_firmware* fw, const face_frame* frame) {
 
 static void on_frame(void* ctx, const face_frame* frame) {
   face_firmware* fw = (face_firmware*)ctx;
+  if (fw->frame_hook) fw->frame_hook(fw->frame_hook_ctx, frame);
   if (frame->type >= 0x80u) {
     /* A board-to-host type on the host line: an echo or a wiring fault. */
     fw->bad_messages++;
@@ -278,3 +279,8 @@ uint16_t face_fw_pwm_us(const face_firmware* fw, unsigned servo) {
 }
 
 uint8_t face_fw_mode(const face_firmware* fw) { return fw->mode; }
+
+void face_fw_set_frame_hook(face_firmware* fw, face_frame_handler hook, void* ctx) {
+  fw->frame_hook = hook;
+  fw->frame_hook_ctx = ctx;
+}

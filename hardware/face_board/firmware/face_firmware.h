@@ -35,6 +35,8 @@ typedef struct face_firmware {
   face_parser parser;
   face_fw_write_fn write;
   void* write_ctx;
+  face_frame_handler frame_hook;
+  void* frame_hook_ctx;
   uint8_t mode;
   uint8_t configured;
   uint8_t have_host_seq;
@@ -65,6 +67,10 @@ void face_fw_receive(face_firmware* fw, const uint8_t* data, size_t n, uint32_t 
 
 /** Advances the board clock: watchdog, slew limiter, PWM outputs, periodic TELEMETRY. */
 void face_fw_tick(face_firmware* fw, uint32_t now_ms);
+
+/** Optional: `hook` sees every frame that passed the CRC, before the board acts on it (a
+ * debug LED, a log, an emulator's record). NULL removes it. */
+void face_fw_set_frame_hook(face_firmware* fw, face_frame_handler hook, void* ctx);
 
 /** Output position of a servo in counts (after clamp and slew limit). */
 int16_t face_fw_position(const face_firmware* fw, unsigned servo);
