@@ -28,6 +28,7 @@ rehearse_add_test_dir(sim sim rehearse_sim)
 rehearse_add_test_dir(hardware hardware rehearse_hardware)
 rehearse_add_test_dir(hardware/face_board hardware rehearse_hardware)
 rehearse_add_test_dir(hardware/serial hardware rehearse_hardware)
+rehearse_add_test_dir(hardware/maestro hardware rehearse_hardware)
 rehearse_add_test_dir(hardware/emulators hardware rehearse_hardware)
 rehearse_add_test_dir(apps unit rehearse_core nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
