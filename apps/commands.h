@@ -13,6 +13,9 @@ void AddValidateCommand(CLI::App& app);
 /// `rehearse retarget INPUT -o OUT.csv`: human motion → robot joint trajectory.
 void AddRetargetCommand(CLI::App& app);
 
+/// `rehearse emulate face --pty ...`: device emulators (the face board behind a pty).
+void AddEmulateCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 
