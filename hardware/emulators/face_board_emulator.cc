@@ -182,17 +182,18 @@ void FaceBoardEmulator::Run() {
   const auto byte_time =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(byte_s));
   const auto delay = std::chrono::milliseconds(options_.faults.delay_ms);
-  // A UART delivers bytes one by one; the credit lets a short burst (16 bytes, a FIFO) through
-  // after a pause, never more.
-  constexpr double kMaxCredit = 16.0;
-  constexpr size_t kMaxQueuedToHost = 4096;
-  double credit = kMaxCredit;
+  // Wire credit in bytes: time since the last pass divided by the byte time. Credit the host
+  // did not use (the pty ran empty) is lost, as idle line time is; while the host has a backlog
+  // the credit is kept exactly, so the rate is the line speed however the loop jitters.
+  constexpr double kMaxCredit = 4096.0;
+  double credit = 0.0;
   Clock::time_point last_credit = Clock::now();
   Clock::time_point tx_free = Clock::now();
   std::deque<TimedByte> to_board;
   std::deque<TimedByte> to_host;
   std::vector<uint8_t> buffer(512);
   std::vector<uint8_t> due;
+  constexpr size_t kMaxQueuedToHost = 4096;
 
   while (!stop_) {
     const Clock::time_point now = Clock::now();
@@ -213,16 +214,16 @@ void FaceBoardEmulator::Run() {
     if (byte_s > 0.0) {
       credit = std::min(kMaxCredit,
                         credit + std::chrono::duration<double>(now - last_credit).count() / byte_s);
-      allowance = static_cast<size_t>(credit);
+      allowance = std::min(buffer.size(), static_cast<size_t>(credit));
     }
     last_credit = now;
     bool backlog = false;
     if (allowance > 0) {
       const ssize_t n = ::read(master, buffer.data(), allowance);
-      if (n > 0) {
-        const size_t got = static_cast<size_t>(n);
-        if (byte_s > 0.0) credit -= static_cast<double>(got);
-        backlog = got == allowance;
+      const size_t got = n > 0 ? static_cast<size_t>(n) : 0;
+      backlog = got == allowance;
+      if (byte_s > 0.0) credit = backlog ? credit - static_cast<double>(got) : 0.0;
+      if (got > 0) {
         std::lock_guard<std::mutex> lock(mutex_);
         stats_.bytes_from_host += got;
         for (size_t i = 0; i < got; ++i) {

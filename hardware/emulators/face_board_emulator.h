@@ -76,6 +76,8 @@ class FaceBoardEmulator {
   /// When the pty was closed (by Disconnect() or --disconnect-after), if it was.
   std::optional<std::chrono::steady_clock::time_point> disconnect_time() const;
 
+  /// The instant the board clock (face_firmware.now_ms, ReceivedTargets::board_ms) counts from.
+  std::chrono::steady_clock::time_point start_time() const { return start_; }
   /// A copy of the firmware state (mode, outputs, pulse widths, counters).
   face_firmware firmware() const;
   /// Wire and board counters.
