@@ -173,8 +173,9 @@ bool FaceBoardEmulator::Inject(uint8_t* byte, bool* dropped, uint64_t* rng) {
 }
 
 void FaceBoardEmulator::CloseLocked() {
-  pty_.CloseMaster();
+  // The time is taken first: the host may see the hang-up before CloseMaster() returns.
   disconnect_time_ = Clock::now();
+  pty_.CloseMaster();
 }
 
 void FaceBoardEmulator::Run() {

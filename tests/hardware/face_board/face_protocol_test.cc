@@ -57,6 +57,15 @@ TEST(FaceEncode, LaysOutHeaderPayloadAndCrcLittleEndian) {
   EXPECT_EQ(frame[9], crc >> 8);
 }
 
+TEST(FaceEncode, MatchesTheExamplesInProtocolMd) {
+  EXPECT_EQ(Encode(FACE_MSG_HEARTBEAT, 0x1234, {}),
+            (std::vector<uint8_t>{0xA5, 0x5A, 0x01, 0x02, 0x34, 0x12, 0x00, 0x41, 0x2A}));
+  uint8_t payload[FACE_MAX_PAYLOAD];
+  const size_t n = face_pack_estop(FACE_ESTOP_HOLD, payload);
+  EXPECT_EQ(Encode(FACE_MSG_ESTOP, 8, std::vector<uint8_t>(payload, payload + n)),
+            (std::vector<uint8_t>{0xA5, 0x5A, 0x01, 0x03, 0x08, 0x00, 0x01, 0x01, 0xB1, 0x03}));
+}
+
 TEST(FaceEncode, RefusesOversizePayloadsAndSmallBuffers) {
   std::vector<uint8_t> payload(FACE_MAX_PAYLOAD + 1, 0);
   uint8_t out[FACE_MAX_FRAME + 8];
