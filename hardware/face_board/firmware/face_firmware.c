@@ -103,11 +103,12 @@ static void handle_estop(face_firmware* fw, const face_frame* frame) {
     send_ack(fw, frame, FACE_ACK_BAD_LENGTH);
     return;
   }
-  /* Hold and release both freeze the targets where the outputs are now. */
-  for (unsigned i = 0; i < fw->settings.servo_count; ++i) fw->target[i] = face_fw_position(fw, i);
   if (action == FACE_ESTOP_RELEASE) {
+    /* The targets stay where the stop froze them; a release outside a stop changes nothing
+     * (it must not cut short a watchdog ramp). */
     if (estopped(fw)) fw->mode = FACE_MODE_IDLE;
   } else {
+    for (unsigned i = 0; i < fw->settings.servo_count; ++i) fw->target[i] = face_fw_position(fw, i);
     fw->mode = action == FACE_ESTOP_LIMP ? FACE_MODE_ESTOP_LIMP : FACE_MODE_ESTOP_HOLD;
   }
   update_pwm(fw);

@@ -210,6 +210,17 @@ TEST_F(FaceFirmwareTest, EstopHoldsIgnoresTargetsAndIsAcknowledged) {
   EXPECT_EQ(wire_.acks.size(), 3u);
 }
 
+TEST_F(FaceFirmwareTest, AReleaseOutsideAStopDoesNotCutAWatchdogRampShort) {
+  SendTargets({5000, 0, 5000}, 1000);
+  Run(1001, 1350);
+  ASSERT_EQ(face_fw_mode(&fw_), FACE_MODE_WATCHDOG);
+  SendEstop(FACE_ESTOP_RELEASE, 1350);
+  EXPECT_EQ(wire_.acks.back().status, FACE_ACK_OK);
+  Run(1351, 2000);
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_WATCHDOG);
+  EXPECT_EQ(face_fw_position(&fw_, 0), 0);
+}
+
 TEST_F(FaceFirmwareTest, ConfigIsAppliedValidatedAndAcknowledged) {
   face_config config{};
   config.item = 0;
