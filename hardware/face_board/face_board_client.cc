@@ -1,6 +1,7 @@
 #include "hardware/face_board/face_board_client.h"
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -119,8 +120,11 @@ FaceLinkStatus FaceBoardClient::Configure(const FaceBoardConfig& config) {
 FaceLinkStatus FaceBoardClient::SendTargets(std::span<const double> positions) {
   if (servos_.empty() || positions.size() != servos_.size()) return FaceLinkStatus::kBadArgument;
   std::array<int16_t, FACE_MAX_SERVOS> counts{};
-  for (size_t i = 0; i < positions.size(); ++i)
+  for (size_t i = 0; i < positions.size(); ++i) {
+    // A NaN would saturate to a limit: refuse the frame instead of moving there.
+    if (!std::isfinite(positions[i])) return FaceLinkStatus::kBadArgument;
     counts[i] = ToCounts(positions[i], servos_[i].counts_per_unit);
+  }
   return SendTargetCounts(std::span<const int16_t>(counts.data(), positions.size()));
 }
 

@@ -68,6 +68,7 @@ class FaceBoardClient {
 
   /// One SET_TARGETS with a position per configured servo (SI units, in table order).
   /// Values are rounded to counts and saturated to int16; the board clamps to its limits.
+  /// kBadArgument (nothing sent) before Configure(), for a wrong count, or a NaN/inf value.
   [[nodiscard]] FaceLinkStatus SendTargets(std::span<const double> positions);
   /// The same with positions already in counts (any count 1 .. 25, before Configure() too).
   [[nodiscard]] FaceLinkStatus SendTargetCounts(std::span<const int16_t> counts);

@@ -100,6 +100,43 @@ TEST(FaceLink, NoBoardMeansNoAckAfterTheRetriesAndStaleTelemetry) {
   EXPECT_EQ(client.counters().telemetry_timeouts, 1u);
 }
 
+TEST(FaceLink, RefusesTargetsItCannotSendFaithfully) {
+  FaceBoardEmulator emulator;
+  auto client = Connect(emulator);
+  EXPECT_EQ(client->SendTargets(std::vector<double>(25, 0.0)), FaceLinkStatus::kBadArgument);
+  ASSERT_EQ(client->Configure(DefaultConfig()), FaceLinkStatus::kOk);
+  const uint64_t sent = client->counters().frames_sent;
+  EXPECT_EQ(client->SendTargets(std::vector<double>(24, 0.0)), FaceLinkStatus::kBadArgument);
+  std::vector<double> q(25, 0.0);
+  q[7] = std::nan("");
+  EXPECT_EQ(client->SendTargets(q), FaceLinkStatus::kBadArgument);
+  q[7] = INFINITY;
+  EXPECT_EQ(client->SendTargets(q), FaceLinkStatus::kBadArgument);
+  EXPECT_EQ(client->SendTargetCounts({}), FaceLinkStatus::kBadArgument);
+  EXPECT_EQ(client->counters().frames_sent, sent);
+  q[7] = 0.1;
+  EXPECT_EQ(client->SendTargets(q), FaceLinkStatus::kOk);
+}
+
+TEST(FaceLink, MissingTelemetryIsCounted) {
+  FaceEmulatorOptions options;
+  options.faults.drop = 0.01;  // an 81-byte telemetry frame survives 44 % of the time
+  options.faults.seed = 11;
+  FaceBoardEmulator emulator(options);
+  auto client = Connect(emulator);
+  (void)PollUntil(
+      *client, [] { return false; }, 1000);
+  const FaceLinkCounters& c = client->counters();
+  const FaceEmulatorStats stats = emulator.stats();
+  EXPECT_GT(c.telemetry_received, 5u);
+  EXPECT_GT(c.board_frames_lost, 5u);
+  // Every frame the board sent is either received or counted lost, except the ones before the
+  // first received frame and the ones still on the way.
+  EXPECT_LE(c.telemetry_received + c.board_frames_lost, stats.board_frames);
+  EXPECT_GE(c.telemetry_received + c.board_frames_lost + 10, stats.board_frames);
+  EXPECT_GT(c.crc_errors + c.resyncs, 0u);
+}
+
 TEST(FaceLink, ATrajectoryArrivesIntact) {
   FaceBoardEmulator emulator;  // 115200 baud on the emulated wire
   auto client = Connect(emulator);
