@@ -16,8 +16,12 @@ void AddRetargetCommand(CLI::App& app);
 /// `rehearse play MOTION --backend sim|udp://HOST:PORT`: gate, governor, player, summary.
 void AddPlayCommand(CLI::App& app);
 
-/// `rehearse emulate joints --listen HOST:PORT`: the joint-controller emulator; `emulate` is
-/// the `emulate` subcommand.
+/// `rehearse emulate face|joints ...`: device emulators (the face board behind a pty, the
+/// joint controller on UDP), one sub-subcommand each.
+void AddEmulateCommand(CLI::App& app);
+
+/// `rehearse emulate joints --listen HOST:PORT`: the joint-controller emulator, added to the
+/// `emulate` subcommand.
 void AddEmulateJointsCommand(CLI::App& emulate);
 
 /// Runs the subcommand chosen on the command line; returns the process exit code.
