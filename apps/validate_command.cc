@@ -78,6 +78,13 @@ void DrawProgress(int done, int total, const std::string& last) {
   std::fflush(stderr);
 }
 
+// The convention of ROS/Gazebo URDFs: a root link named `world` fixes the robot in place.
+bool IsFixedBase(const core::RobotModel& model) { return model.links().front().name == "world"; }
+
+bool IsFloatingBaseCheck(const std::string& name) {
+  return name == "ground" || name == "balance" || name == "physics_replay";
+}
+
 int RunValidate(const ValidateArgs& args) {
   core::SafetyConfig config;
   if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
@@ -97,7 +104,24 @@ int RunValidate(const ValidateArgs& args) {
     throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
                              e.what());
   }
-  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), args.checks));
+  // A fixed-base robot (root link `world`, e.g. the bionic head bolted to its mount) stands
+  // on no floor: ground, balance and the floating-base physics replay do not apply.
+  std::vector<std::string> check_names = args.checks;
+  const bool fixed_base = IsFixedBase(model);
+  if (fixed_base) {
+    for (const std::string& name : check_names) {
+      if (IsFloatingBaseCheck(name)) {
+        throw std::runtime_error("--checks: '" + name + "' does not apply to fixed-base robot '" +
+                                 model.name() + "' (root link 'world')");
+      }
+    }
+    if (check_names.empty()) {
+      for (const std::string& name : sim::AllCheckNames()) {
+        if (!IsFloatingBaseCheck(name)) check_names.push_back(name);
+      }
+    }
+  }
+  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), check_names));
 
   const std::vector<std::string> inputs =
       args.inputs.empty() ? std::vector<std::string>{DefaultExamplesDir()} : args.inputs;
@@ -118,6 +142,10 @@ int RunValidate(const ValidateArgs& args) {
   const std::vector<std::string> names = gate.check_names();
   for (size_t i = 0; i < names.size(); ++i) std::printf("%s%s", i ? ", " : "", names[i].c_str());
   std::printf("\n");
+  if (fixed_base) {
+    std::printf(
+        "fixed-base robot (root link 'world'): ground, balance and physics_replay skipped\n");
+  }
   std::fflush(stdout);
   if (!loaded.report.defaulted.empty()) {
     std::printf("note: the URDF leaves %zu limit(s) unset; defaults applied (see rehearse info)\n",
