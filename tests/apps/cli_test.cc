@@ -182,5 +182,68 @@ TEST_F(CliTest, RetargetWritesATrajectoryTheGateReads) {
   EXPECT_EQ(gate.exit_code, 0) << gate.output;
 }
 
+std::string Head() { return std::string(REHEARSE_ASSET_DIR) + "/robots/bionic_head25"; }
+
+TEST_F(CliTest, FaceMapsALiveLinkTakeToServosThatValidatePasses) {
+  const std::string servos = (dir_ / "servos.csv").string();
+  const std::string report = (dir_ / "face.json").string();
+  const std::string shown = (dir_ / "shown.csv").string();
+  const CliRun run = Rehearse("face " + Head() + "/examples/talking_livelinkface.csv -o " + servos +
+                              " --report " + report + " --reconstructed " + shown);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("240 frames"));
+  EXPECT_THAT(run.output, HasSubstr("W 25x55 >= 0 fitted with Ceres"));
+  EXPECT_THAT(run.output, HasSubstr("left_upper_lid_joint"));
+  EXPECT_THAT(run.output, HasSubstr("round trip"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["servos"].size(), 25u);
+  EXPECT_GT(json["round_trip"]["lse"].get<double>(), 0.0);
+  EXPECT_LT(json["round_trip"]["lse"].get<double>(), 0.5);
+  // The quick blinks exceed what the lid servos can do: reported, not clamped silently.
+  bool lid_event = false;
+  for (const auto& e : json["saturation_events"]) lid_event |= e["joint"] == "left_upper_lid_joint";
+  EXPECT_TRUE(lid_event);
+  // The shown face is a Live Link Face file that reads back in.
+  EXPECT_EQ(Rehearse("face " + shown).exit_code, 0);
+
+  // validate recognises the fixed base and passes the joint and self-collision checks.
+  const CliRun validate =
+      Rehearse("validate --no-progress --robot " + Head() + "/bionic_head25.urdf " + servos);
+  EXPECT_EQ(validate.exit_code, 0) << validate.output;
+  EXPECT_THAT(validate.output, HasSubstr("checks: joint_position, joint_velocity, "
+                                         "joint_acceleration, self_collision\n"));
+  EXPECT_THAT(validate.output, HasSubstr("fixed-base robot"));
+  EXPECT_THAT(validate.output, HasSubstr("1 passed, 0 failed"));
+  const CliRun balance = Rehearse("validate --no-progress --checks balance --robot " + Head() +
+                                  "/bionic_head25.urdf " + servos);
+  EXPECT_EQ(balance.exit_code, 2);
+  EXPECT_THAT(balance.output, HasSubstr("'balance' does not apply to fixed-base robot"));
+}
+
+TEST_F(CliTest, FaceServosPastTheirRangeFailTheGate) {
+  // The head's joint checks are real: a jaw swung beyond its stop fails joint_position.
+  const std::string motion = Write("jaw.csv", "time,jaw_joint\n0,0\n1,0.3\n2,0.6\n3,0.6\n");
+  const CliRun run =
+      Rehearse("validate --no-progress --robot " + Head() + "/bionic_head25.urdf " + motion);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("joint_position"));
+}
+
+TEST_F(CliTest, FaceRefusesMalformedInputWithTheLine) {
+  const std::string bad = Write("bad.csv", "time,jawOpen,mouthSmileLeft\n0,0.1,0.2\n0.1,0.2,nan\n");
+  const CliRun run = Rehearse("face " + bad);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.output,
+              HasSubstr("bad.csv:3:3: column 'mouthSmileLeft': expected a finite number"));
+  const CliRun order = Rehearse("face " + bad + " --order alphabetical");
+  EXPECT_EQ(order.exit_code, 2);
+  EXPECT_THAT(order.output, HasSubstr("--order: unknown blendshape order 'alphabetical'"));
+  EXPECT_EQ(Rehearse("face").exit_code, 2);
+  const CliRun help = Rehearse("face --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.output, HasSubstr("--order"));
+}
+
 }  // namespace
 }  // namespace rehearse::apps
