@@ -2,7 +2,8 @@
 """Generator for the Rehearse bionic_head25 robot description.
 
     python3 make_bionic_head25.py          rewrites bionic_head25.urdf, servos.yaml,
-                                           templates.yaml and README.md
+                                           templates.yaml, README.md and the example take
+                                           examples/talking_livelinkface.csv
     python3 make_bionic_head25.py --check  re-reads the written files and checks that they
                                            agree with each other
 
@@ -524,7 +525,11 @@ lips; left and right lids, brows, cheeks and lips are independent. Files:
 | `bionic_head25.urdf` | the robot: %d links (%d with mass, %.2f kg), 25 servo joints, primitive visuals and collision shapes |
 | `servos.yaml` | the servo spec: board channel, joint, commanded range, neutral, direction, PWM µs |
 | `templates.yaml` | one motion template per servo (the ARKit weights it realises), mirrored pairs, calibration pairs |
-| `make_bionic_head25.py` | generator of all four files; `--check` cross-checks them |
+| `examples/talking_livelinkface.csv` | a 4-s, 60-fps speaking face as Live Link Face writes it (syllables, two blinks, a growing smile, raised brows, head motion) |
+| `make_bionic_head25.py` | generator of all these files; `--check` cross-checks the URDF, the servo table and the templates |
+
+Try it: `rehearse face examples/talking_livelinkface.csv -o servos.csv`, then
+`rehearse validate --robot bionic_head25.urdf servos.csv` (paths relative to this folder).
 
 The head is a **fixed-base** robot: its root link is `world` (the mounting) and
 `neck_mount_joint` bolts the neck base to it. `rehearse validate` recognises a fixed base and
