@@ -193,8 +193,10 @@ CALIBRATION = [
     ({"mouthDimpleRight": 1.0}, {"right_lip_corner_horizontal_joint": 0.0015}),
 ]
 
+# Mirrored servos whose normalised coordinates agree on a symmetric face. The eye yaws are not
+# among them: a symmetric face has the eyes looking straight ahead or converging, and a glance to
+# the side moves them opposite ways in this coordinate (out for one eye is in for the other).
 SYMMETRIC_PAIRS = [
-    ("left_eye_yaw_joint", "right_eye_yaw_joint"),
     ("left_upper_lid_joint", "right_upper_lid_joint"),
     ("left_lower_lid_joint", "right_lower_lid_joint"),
     ("left_inner_brow_joint", "right_inner_brow_joint"),

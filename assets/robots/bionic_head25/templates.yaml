@@ -166,7 +166,6 @@ templates:
 # Servo pairs mirrored left/right: where the requested face is symmetric the
 # solver keeps them symmetric.
 symmetric_pairs:
-  - [left_eye_yaw_joint, right_eye_yaw_joint]
   - [left_upper_lid_joint, right_upper_lid_joint]
   - [left_lower_lid_joint, right_lower_lid_joint]
   - [left_inner_brow_joint, right_inner_brow_joint]

@@ -114,7 +114,7 @@ TEST_F(ServoSpecTest, MalformedSpecsAreRefusedWithFileLineAndKey) {
 TEST_F(ServoSpecTest, TemplatesAreCheckedAgainstTheSpec) {
   const Head& head = BundledHead();
   ASSERT_EQ(head.templates.templates.size(), 25u);
-  EXPECT_EQ(head.templates.symmetric_pairs.size(), 10u);
+  EXPECT_EQ(head.templates.symmetric_pairs.size(), 9u);
   std::ifstream in(HeadDir() + "/templates.yaml");
   std::stringstream buffer;
   buffer << in.rdbuf();
@@ -140,8 +140,8 @@ TEST_F(ServoSpecTest, TemplatesAreCheckedAgainstTheSpec) {
               "    joint: jaw_joint\n    action: \"open the jaw\"\n    at: lower"),
        "templates[16].at: the lower end of servo 16 is its neutral position"},
       {"pair.yaml",
-       edited("[left_eye_yaw_joint, right_eye_yaw_joint]",
-              "[left_eye_yaw_joint, left_eye_yaw_joint]"),
+       edited("[left_upper_lid_joint, right_upper_lid_joint]",
+              "[left_upper_lid_joint, left_upper_lid_joint]"),
        "symmetric_pairs[0]: expected two different servos"},
       {"calibration.yaml", edited("left_upper_lip_joint: 0.002", "left_upper_lip_joint: 0.02"),
        "calibration[0].servos.left_upper_lip_joint: expected a position inside the servo range"},
