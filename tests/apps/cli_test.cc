@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -228,6 +229,21 @@ TEST_F(CliTest, FaceServosPastTheirRangeFailTheGate) {
       Rehearse("validate --no-progress --robot " + Head() + "/bionic_head25.urdf " + motion);
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_THAT(run.output, HasSubstr("joint_position"));
+
+  // Self-collision runs on the fixed base too: a brow linkage given 3 cm of travel and driven
+  // 2 cm down sinks into the eye.
+  std::ifstream in(Head() + "/bionic_head25.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t joint = urdf.find("<joint name=\"left_inner_brow_joint\"");
+  const size_t limit = urdf.find("<limit", joint);
+  urdf.replace(limit, urdf.find("/>", limit) + 2 - limit,
+               "<limit lower=\"-0.03\" upper=\"0.03\" velocity=\"0.1\" effort=\"10\"/>");
+  const std::string long_brow = Write("long_brow.urdf", urdf);
+  const std::string sink = Write("brow.csv", "time,left_inner_brow_joint\n0,0\n1,-0.02\n2,-0.02\n");
+  const CliRun collide = Rehearse("validate --no-progress --robot " + long_brow + " " + sink);
+  EXPECT_EQ(collide.exit_code, 1) << collide.output;
+  EXPECT_THAT(collide.output,
+              HasSubstr("self_collision at 1.00 s: left_eye_link|left_inner_brow_link"));
 }
 
 TEST_F(CliTest, FaceRefusesMalformedInputWithTheLine) {
