@@ -298,7 +298,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.016"/></geometry>
+      <geometry><sphere radius="0.0135"/></geometry>
       <material name="left_cheek_link_0"><color rgba="0.93 0.78 0.68 1"/></material>
     </visual>
     <collision>
@@ -315,7 +315,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><sphere radius="0.016"/></geometry>
+      <geometry><sphere radius="0.0135"/></geometry>
       <material name="right_cheek_link_0"><color rgba="0.93 0.78 0.68 1"/></material>
     </visual>
     <collision>
@@ -336,8 +336,8 @@
       <material name="jaw_link_0"><color rgba="0.93 0.78 0.68 1"/></material>
     </visual>
     <visual>
-      <origin xyz="0.075 0 -0.045" rpy="0 0 0"/>
-      <geometry><sphere radius="0.02"/></geometry>
+      <origin xyz="0.074 0 -0.042" rpy="0 0 0"/>
+      <geometry><sphere radius="0.013"/></geometry>
       <material name="jaw_link_1"><color rgba="0.93 0.78 0.68 1"/></material>
     </visual>
     <collision>

@@ -323,11 +323,11 @@ def build():
             brow.collisions.append(("box", (0.006, 0.022, 0.004), (0, 0, 0), (0, 0, 0)))
     for side, name in ((1, "left"), (-1, "right")):
         cheek = add(Link(name + "_cheek_link", 0.01, ("sphere", 0.014), name + " cheek pad"))
-        cheek.visuals.append(("sphere", 0.016, None, (0, 0, 0), (0, 0, 0), SKIN))
+        cheek.visuals.append(("sphere", 0.0135, None, (0, 0, 0), (0, 0, 0), SKIN))
         cheek.collisions.append(("sphere", 0.012, None, (0, 0, 0), (0, 0, 0)))
     jaw = add(Link("jaw_link", 0.25, ("box", (0.05, 0.07, 0.025)), "jaw and chin"))
     jaw.visuals.append(("box", (0.05, 0.072, 0.026), (0.058, 0, -0.036), (0, 0, 0), SKIN))
-    jaw.visuals.append(("sphere", 0.02, None, (0.075, 0, -0.045), (0, 0, 0), SKIN))  # chin
+    jaw.visuals.append(("sphere", 0.013, None, (0.074, 0, -0.042), (0, 0, 0), SKIN))  # chin
     jaw.collisions.append(("box", (0.05, 0.07, 0.025), (0.058, 0, -0.036), (0, 0, 0)))
     for side, name in ((1, "left"), (-1, "right")):
         v = add(Link(name + "_lip_corner_vertical_link", 0.003, ("sphere", 0.004),
