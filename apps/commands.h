@@ -24,6 +24,9 @@ void AddEmulateCommand(CLI::App& app);
 /// `emulate` subcommand.
 void AddEmulateJointsCommand(CLI::App& emulate);
 
+/// `rehearse face INPUT [-o servos.csv]`: blendshapes → bionic head servo trajectory.
+void AddFaceCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

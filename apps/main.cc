@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   rehearse::apps::AddRetargetCommand(app);
   rehearse::apps::AddPlayCommand(app);
   rehearse::apps::AddEmulateCommand(app);
+  rehearse::apps::AddFaceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
