@@ -13,6 +13,9 @@ void AddValidateCommand(CLI::App& app);
 /// `rehearse retarget INPUT -o OUT.csv`: human motion → robot joint trajectory.
 void AddRetargetCommand(CLI::App& app);
 
+/// `rehearse clips [NAME -o OUT.csv]`: the built-in gesture clips.
+void AddClipsCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 
