@@ -16,6 +16,9 @@ void AddRetargetCommand(CLI::App& app);
 /// `rehearse clips [NAME -o OUT.csv]`: the built-in gesture clips.
 void AddClipsCommand(CLI::App& app);
 
+/// `rehearse scenario check FILES...`: loads scenarios and prints their timelines.
+void AddScenarioCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

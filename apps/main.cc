@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   rehearse::apps::AddValidateCommand(app);
   rehearse::apps::AddRetargetCommand(app);
   rehearse::apps::AddClipsCommand(app);
+  rehearse::apps::AddScenarioCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

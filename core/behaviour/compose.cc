@@ -35,18 +35,13 @@ double ComposedDuration(const std::vector<ClipPlacement>& placements, const Clip
   return end_s;
 }
 
-JointTrajectory ComposeClips(const std::vector<ClipPlacement>& placements,
-                             const ClipLibrary& library, const RobotModel& model, double fps,
-                             double min_duration_s) {
-  if (!(fps > 0.0) || !std::isfinite(fps)) {
-    throw std::invalid_argument("ComposeClips: fps must be positive, got " + std::to_string(fps));
-  }
+void CheckClipPlacements(const std::vector<ClipPlacement>& placements, const ClipLibrary& library) {
   std::vector<size_t> order(placements.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return placements[a].start_s < placements[b].start_s;
   });
-  std::vector<Placed> placed;
+  std::vector<double> ends_s;
   for (size_t i : order) {
     const ClipPlacement& p = placements[i];
     if (!(p.start_s >= 0.0) || !std::isfinite(p.start_s)) {
@@ -54,16 +49,32 @@ JointTrajectory ComposeClips(const std::vector<ClipPlacement>& placements,
                                std::to_string(p.start_s));
     }
     const Clip& clip = Lookup(p, i, library);
-    const auto still_playing = std::count_if(placed.begin(), placed.end(),
-                                             [&](const Placed& q) { return q.end_s > p.start_s; });
+    const auto still_playing = std::count_if(ends_s.begin(), ends_s.end(),
+                                             [&](double end_s) { return end_s > p.start_s; });
     if (still_playing >= 2) {
       throw std::runtime_error(Where(p, i) + ": clip '" + p.clip + "' at " +
                                std::to_string(p.start_s) +
                                " s would play while two other clips still play (at most two "
                                "clips may overlap, and they cross-fade)");
     }
+    ends_s.push_back(p.start_s + clip.duration_s);
+  }
+}
+
+JointTrajectory ComposeClips(const std::vector<ClipPlacement>& placements,
+                             const ClipLibrary& library, const RobotModel& model, double fps,
+                             double min_duration_s) {
+  if (!(fps > 0.0) || !std::isfinite(fps)) {
+    throw std::invalid_argument("ComposeClips: fps must be positive, got " + std::to_string(fps));
+  }
+  CheckClipPlacements(placements, library);
+  std::vector<Placed> placed;
+  for (const ClipPlacement& p : placements) {
+    const Clip& clip = library.Get(p.clip);
     placed.push_back({p.start_s, p.start_s + clip.duration_s, ClipCurve(clip, model)});
   }
+  std::stable_sort(placed.begin(), placed.end(),
+                   [](const Placed& a, const Placed& b) { return a.start_s < b.start_s; });
 
   double end_s = min_duration_s;
   for (const Placed& p : placed) end_s = std::max(end_s, p.end_s);

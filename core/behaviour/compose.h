@@ -31,6 +31,10 @@ JointTrajectory ComposeClips(const std::vector<ClipPlacement>& placements,
                              const ClipLibrary& library, const RobotModel& model, double fps,
                              double min_duration_s = 0.0);
 
+/// Checks placements without sampling them: every clip known, every start a time ≥ 0, never
+/// three clips at once. Throws std::runtime_error naming the placement.
+void CheckClipPlacements(const std::vector<ClipPlacement>& placements, const ClipLibrary& library);
+
 /// End time (s) of the last placed clip (0 for none). Throws like ComposeClips on an unknown
 /// clip.
 double ComposedDuration(const std::vector<ClipPlacement>& placements, const ClipLibrary& library);

@@ -3,7 +3,7 @@
 # ("tip me over and pour me out") and back up.
 description: 'I''m a little teapot - the handle, the spout, tipping over to pour.'
 robot: humanoid58
-duration_s: 7.0
+duration_s: 7.4
 keyframes:
   - time_s: 1.2
     joints:
@@ -20,6 +20,6 @@ keyframes:
       right_wrist_roll_joint: -0.6
       head_yaw_joint: -0.15
   - {time_s: 3.3, joints: {head_yaw_joint: -0.2}}
-  - {time_s: 4.4, joints: {waist_roll_joint: 0.3, head_roll_joint: 0.15}}
-  - {time_s: 5.0, joints: {waist_roll_joint: 0.32}}
-  - {time_s: 5.9, joints: {waist_roll_joint: 0.0, head_roll_joint: 0.0}}
+  - {time_s: 4.6, joints: {waist_roll_joint: 0.18, head_roll_joint: 0.15}}
+  - {time_s: 5.2, joints: {waist_roll_joint: 0.2}}
+  - {time_s: 6.3, joints: {waist_roll_joint: 0.0, head_roll_joint: 0.0}}
