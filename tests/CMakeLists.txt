@@ -25,6 +25,7 @@ rehearse_add_test_dir(core/trajectory unit rehearse_core)
 rehearse_add_test_dir(core/safety unit rehearse_core)
 rehearse_add_test_dir(core/motion unit rehearse_core)
 rehearse_add_test_dir(sim sim rehearse_sim)
+rehearse_add_test_dir(core/behaviour unit rehearse_core)
 rehearse_add_test_dir(apps unit rehearse_core nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(${REHEARSE_LAST_TEST_TARGET} rehearse)

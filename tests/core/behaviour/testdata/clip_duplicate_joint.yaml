@@ -1,0 +1,7 @@
+robot: humanoid58
+duration_s: 2.0
+keyframes:
+  - time_s: 1.0
+    joints:
+      head_yaw_joint: 0.2
+      head_yaw_joint: 0.3

@@ -1,0 +1,5 @@
+robot: humanoid58
+duration_s: 2.0
+keyframes:
+  - {time_s: 1.0, joints: {head_yaw_joint: 0.2}}
+  - {time_s: 0.5, joints: {head_yaw_joint: 0.0}}

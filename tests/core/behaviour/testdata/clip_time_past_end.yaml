@@ -1,0 +1,4 @@
+robot: humanoid58
+duration_s: 2.0
+keyframes:
+  - {time_s: 2.0, joints: {head_yaw_joint: 0.2}}

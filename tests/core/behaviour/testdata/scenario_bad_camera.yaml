@@ -1,0 +1,4 @@
+robots: [humanoid58]
+camera: overhead
+turns:
+  - speech: "Hello."

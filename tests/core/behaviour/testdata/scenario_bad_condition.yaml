@@ -1,0 +1,4 @@
+robots: [humanoid58]
+condition: XMVF
+turns:
+  - speech: "Hello."

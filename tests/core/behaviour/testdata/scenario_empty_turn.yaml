@@ -1,0 +1,3 @@
+robots: [humanoid58]
+turns:
+  - {}

@@ -1,0 +1,4 @@
+robots: [humanoid58]
+turns:
+  - speech: "Hello."
+  - motion: {file: no_such_motion.csv}

@@ -1,0 +1,2 @@
+robots: [humanoid58]
+condition: VF

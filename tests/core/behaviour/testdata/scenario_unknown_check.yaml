@@ -1,0 +1,4 @@
+robots: [humanoid58]
+checks: [joint_position, teleport]
+turns:
+  - speech: "Hello."

@@ -1,0 +1,4 @@
+robots: [humanoid58]
+turns:
+  - speech: "Hello."
+    gesture: {clip: wave}

@@ -1,0 +1,3 @@
+robots: [humanoid58, r2d2]
+turns:
+  - speech: "Hello."

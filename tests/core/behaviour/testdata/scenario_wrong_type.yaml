@@ -1,0 +1,4 @@
+robots: [humanoid58]
+rates: {control_hz: fast}
+turns:
+  - speech: "Hello."
