@@ -68,7 +68,7 @@ void PrintKeyframes(const core::Clip& clip, const core::RobotModel& model) {
 
 int RunClips(const ClipsArgs& args) {
   const core::ClipLibrary library(args.dir);
-  if (args.name.empty() && !args.all) {
+  if (args.list || (args.name.empty() && !args.all)) {
     PrintList(library);
     return 0;
   }
