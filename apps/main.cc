@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   rehearse::apps::AddPlayCommand(app);
   rehearse::apps::AddEmulateCommand(app);
   rehearse::apps::AddFaceCommand(app);
+  rehearse::apps::AddClipsCommand(app);
+  rehearse::apps::AddScenarioCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
