@@ -21,7 +21,8 @@ static uint32_t get_u32(const uint8_t* p) {
 uint16_t face_crc16_update(uint16_t crc, uint8_t byte) {
   crc = (uint16_t)(crc ^ (uint16_t)(byte << 8));
   for (int bit = 0; bit < 8; ++bit) {
-    crc = (crc & 0x8000u) ? (uint16_t)(((uint32_t)crc << 1) ^ 0x1021u) : (uint16_t)((uint32_t)crc << 1);
+    crc = (crc & 0x8000u) ? (uint16_t)(((uint32_t)crc << 1) ^ 0x1021u)
+                          : (uint16_t)((uint32_t)crc << 1);
   }
   return crc;
 }
