@@ -51,8 +51,12 @@ struct SpeechOptions {
 };
 
 /// Speaks `text` (UTF-8) with espeak-ng in synchronous mode into memory, with phoneme and word
-/// events (phoneme times are those of espeakINITIALIZE_PHONEME_EVENTS). The same text and
-/// options give the same samples. Thread-safe (calls are serialised: espeak-ng has one global
+/// events (phoneme times are those of espeakINITIALIZE_PHONEME_EVENTS). espeak-ng 1.51 keeps
+/// pitch-flutter state from one utterance to the next, so within one process a repeated text
+/// gives the same phonemes and nearly the same length but not bit-identical samples; the
+/// samples depend only on the sequence of calls made in the process (no clock, no unseeded
+/// randomness), so a run that says the same things in the same order replays exactly.
+/// Thread-safe (calls are serialised: espeak-ng has one global
 /// synthesiser). The first call initialises espeak-ng from its installed data
 /// (espeak-ng-data; ESPEAK_DATA_PATH overrides where it is looked for).
 /// Throws std::invalid_argument for options out of range and std::runtime_error when

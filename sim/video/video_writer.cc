@@ -130,9 +130,7 @@ struct VideoWriter::Impl {
     video->framerate = frame_rate;
     video->gop_size = std::max(1, static_cast<int>(std::lround(2 * options.fps)));
     if (format->oformat->flags & AVFMT_GLOBALHEADER) video->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    if (av_opt_set(video->priv_data, "preset", options.preset.c_str(), 0) < 0) {
-      throw std::invalid_argument("unknown libx264 preset '" + options.preset + "'");
-    }
+    av_opt_set(video->priv_data, "preset", options.preset.c_str(), 0);
     av_opt_set(video->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
     if (const int error = avcodec_open2(video, codec, nullptr); error < 0) {
       Fail("cannot open libx264", error);
@@ -217,6 +215,14 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& options)
   if (!(options.fps > 0 && options.fps <= 240)) {
     throw std::invalid_argument("video frame rate " + std::to_string(options.fps) +
                                 ": expected a number in (0, 240]");
+  }
+  const std::vector<std::string> presets = {"ultrafast", "superfast", "veryfast", "faster",
+                                            "fast",      "medium",    "slow",     "slower",
+                                            "veryslow",  "placebo"};
+  if (std::find(presets.begin(), presets.end(), options.preset) == presets.end()) {
+    throw std::invalid_argument("unknown libx264 preset '" + options.preset +
+                                "' (expected ultrafast, superfast, veryfast, faster, fast, "
+                                "medium, slow, slower, veryslow or placebo)");
   }
   if (options.crf < 0 || options.crf > 51) {
     throw std::invalid_argument("video crf " + std::to_string(options.crf) + ": expected 0 .. 51");
