@@ -13,6 +13,9 @@ void AddValidateCommand(CLI::App& app);
 /// `rehearse retarget INPUT -o OUT.csv`: human motion → robot joint trajectory.
 void AddRetargetCommand(CLI::App& app);
 
+/// `rehearse render MOTION -o OUT.mp4`: a joint trajectory rendered to video (and stills).
+void AddRenderCommand(CLI::App& app);
+
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

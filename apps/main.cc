@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   rehearse::apps::AddInfoCommand(app);
   rehearse::apps::AddValidateCommand(app);
   rehearse::apps::AddRetargetCommand(app);
+  rehearse::apps::AddRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,6 +11,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/channel_layout.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswresample/swresample.h>
 #include <libswscale/swscale.h>
@@ -232,6 +233,9 @@ VideoWriter::VideoWriter(const std::string& path, const VideoOptions& options)
                                 std::to_string(options.audio->sample_rate_hz) +
                                 " Hz: expected at least 1000 Hz");
   }
+  // libx264 prints its settings and statistics at info level for every file; keep the
+  // terminal for warnings and errors unless someone asked for more.
+  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_WARNING);
   Impl& s = *impl_;
   s.path = path;
   s.options = options;
@@ -309,5 +313,7 @@ void VideoWriter::Finish() {
 int VideoWriter::frames_written() const { return impl_->frames; }
 
 const std::string& VideoWriter::path() const { return impl_->path; }
+
+const VideoOptions& VideoWriter::options() const { return impl_->options; }
 
 }  // namespace rehearse::sim

@@ -65,6 +65,8 @@ class VideoWriter {
   int frames_written() const;
   /// The final path.
   const std::string& path() const;
+  /// The options the writer was opened with.
+  const VideoOptions& options() const;
 
  private:
   struct Impl;

@@ -1,0 +1,125 @@
+// Rendering and encoding speed at 640x480 for humanoid58: render alone, encode alone, both.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "core/robot/urdf_loader.h"
+#include "sim/render/renderer.h"
+#include "sim/video/video_writer.h"
+
+namespace rehearse::sim {
+namespace {
+
+constexpr int kWidth = 640;
+constexpr int kHeight = 480;
+
+const core::RobotModel& Humanoid58() {
+  static const core::LoadedRobot loaded = core::LoadRobotModel(
+      std::string(REHEARSE_ASSET_DIR) + "/robots/humanoid58/humanoid58.urdf", {});
+  return *loaded.model;
+}
+
+// The robot waving its arms, frame k of a 30-fps clip.
+SceneRobot Pose(int k) {
+  const core::RobotModel& model = Humanoid58();
+  SceneRobot robot;
+  robot.model = &model;
+  robot.q = model.default_positions();
+  const double phase = k / 30.0 * 2.0;
+  robot.q[model.FindPosition("left_shoulder_pitch_joint")] = -1.0 + 0.6 * std::sin(phase);
+  robot.q[model.FindPosition("right_shoulder_roll_joint")] = -0.6 - 0.4 * std::sin(phase);
+  robot.q[model.FindPosition("head_yaw_joint")] = 0.4 * std::sin(0.5 * phase);
+  robot.X_world_root.translation().z() = 0.93;
+  return robot;
+}
+
+Camera BenchCamera() {
+  return PresetCamera(CameraPreset::kThreeQuarter, VisualBounds({Pose(0)}),
+                      static_cast<double>(kWidth) / kHeight);
+}
+
+std::string OutputPath() {
+  return (std::filesystem::temp_directory_path() / "render_bench.mp4").string();
+}
+
+void BM_Render(benchmark::State& state) {
+  RenderOptions options;
+  options.width = kWidth;
+  options.height = kHeight;
+  options.shadows = state.range(0) != 0;
+  options.msaa_samples = static_cast<int>(state.range(1));
+  Renderer renderer(options);
+  const Camera camera = BenchCamera();
+  FrameOverlay overlay;
+  overlay.subtitle = "Hello, I am rehearsing.";
+  Image image;
+  int k = 0;
+  renderer.Render({Pose(k)}, camera, overlay, &image);  // compiles the shader variants
+  for (auto _ : state) {
+    overlay.time_s = k / 30.0;
+    renderer.Render({Pose(k++)}, camera, overlay, &image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Render)
+    ->ArgNames({"shadows", "msaa"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_Encode(benchmark::State& state) {
+  RenderOptions options;
+  Renderer renderer(options);
+  const Camera camera = BenchCamera();
+  std::vector<Image> frames;
+  for (int k = 0; k < 30; ++k) frames.push_back(renderer.Render({Pose(k)}, camera));
+  int64_t encoded = 0;
+  for (auto _ : state) {
+    VideoOptions video;
+    VideoWriter writer(OutputPath(), video);
+    for (const Image& frame : frames) writer.WriteFrame(frame);
+    writer.Finish();
+    encoded += static_cast<int64_t>(frames.size());
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(encoded), benchmark::Counter::kIsRate);
+  std::filesystem::remove(OutputPath());
+}
+BENCHMARK(BM_Encode)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RenderAndEncode(benchmark::State& state) {
+  RenderOptions options;
+  Renderer renderer(options);
+  const Camera camera = BenchCamera();
+  FrameOverlay overlay;
+  overlay.subtitle = "Hello, I am rehearsing.";
+  Image image;
+  renderer.Render({Pose(0)}, camera, overlay, &image);
+  int64_t frames = 0;
+  for (auto _ : state) {
+    VideoOptions video;
+    VideoWriter writer(OutputPath(), video);
+    for (int k = 0; k < 30; ++k) {
+      overlay.time_s = k / 30.0;
+      renderer.Render({Pose(k)}, camera, overlay, &image);
+      writer.WriteFrame(image);
+    }
+    writer.Finish();
+    frames += 30;
+  }
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  std::filesystem::remove(OutputPath());
+}
+BENCHMARK(BM_RenderAndEncode)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace rehearse::sim
+
+BENCHMARK_MAIN();
