@@ -26,20 +26,16 @@ uniform vec3 u_eye;
 uniform bool u_shadows;
 uniform sampler2DShadow u_shadow_map;
 uniform mat4 u_light_view_proj;
-uniform float u_shadow_texel;
 
-// Fraction of the key light reaching p (1 = lit): four bilinear PCF taps.
+// Fraction of the key light reaching p (1 = lit): one lookup, which the linear depth-compare
+// filter turns into 2x2 percentage-closer filtering. (Four taps cost llvmpipe about 40 % more
+// per frame for little visible gain at 640x480.)
 float Shadow(vec3 p_world, vec3 n) {
   if (!u_shadows) return 1.0;
   vec4 lp = u_light_view_proj * vec4(p_world + n * 0.004, 1.0);
   vec3 c = lp.xyz / lp.w * 0.5 + 0.5;
   if (c.x <= 0.0 || c.x >= 1.0 || c.y <= 0.0 || c.y >= 1.0 || c.z >= 1.0) return 1.0;
-  float s = 0.0;
-  s += texture(u_shadow_map, vec3(c.xy + vec2(-0.75, -0.75) * u_shadow_texel, c.z - 0.0015));
-  s += texture(u_shadow_map, vec3(c.xy + vec2(0.75, -0.75) * u_shadow_texel, c.z - 0.0015));
-  s += texture(u_shadow_map, vec3(c.xy + vec2(-0.75, 0.75) * u_shadow_texel, c.z - 0.0015));
-  s += texture(u_shadow_map, vec3(c.xy + vec2(0.75, 0.75) * u_shadow_texel, c.z - 0.0015));
-  return s * 0.25;
+  return texture(u_shadow_map, vec3(c.xy, c.z - 0.0015));
 }
 )";
 
@@ -362,7 +358,6 @@ struct Renderer::Impl {
     glUniform1i(program["u_shadows"], use_shadows ? 1 : 0);
     glUniform1i(program["u_shadow_map"], 0);
     glUniformMatrix4fv(program["u_light_view_proj"], 1, GL_FALSE, light_vp.data());
-    glUniform1f(program["u_shadow_texel"], 1.0f / static_cast<float>(options.shadow_map_size));
   }
 
   void Draw(const std::vector<SceneRobot>& scene, const Camera& camera) {

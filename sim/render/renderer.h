@@ -21,7 +21,7 @@ struct RenderOptions {
   /// Shadows of the robots on the floor and on themselves, from the key light.
   bool shadows = true;
   /// Edge of the square shadow map (texels).
-  int shadow_map_size = 1024;
+  int shadow_map_size = 512;
   /// Grid lines on the floor: 1 m major lines, 0.25 m minor lines.
   bool grid = true;
 };

@@ -1,4 +1,6 @@
 // Rendering and encoding speed at 640x480 for humanoid58: render alone, encode alone, both.
+#include <sys/resource.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -40,6 +42,26 @@ Camera BenchCamera() {
                       static_cast<double>(kWidth) / kHeight);
 }
 
+// CPU time of the whole process, every thread (llvmpipe's and x264's) included (s). On a
+// shared machine the wall-clock rate depends on the neighbours; this does not.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// Reports CPU milliseconds per frame over all threads, and the frame rate that is at worst
+// (no parallelism at all) one core's worth: 1000 / that.
+void ReportCpu(benchmark::State& state, double cpu_start_s, int64_t frames) {
+  const double per_frame_ms =
+      1000 * (ProcessCpuSeconds() - cpu_start_s) / static_cast<double>(frames);
+  state.counters["cpu_ms/frame"] = per_frame_ms;
+  state.counters["fps_1core"] = 1000 / per_frame_ms;
+}
+
 std::string OutputPath() {
   return (std::filesystem::temp_directory_path() / "render_bench.mp4").string();
 }
@@ -57,6 +79,7 @@ void BM_Render(benchmark::State& state) {
   Image image;
   int k = 0;
   renderer.Render({Pose(k)}, camera, overlay, &image);  // compiles the shader variants
+  const double cpu_start_s = ProcessCpuSeconds();
   for (auto _ : state) {
     overlay.time_s = k / 30.0;
     renderer.Render({Pose(k++)}, camera, overlay, &image);
@@ -64,6 +87,7 @@ void BM_Render(benchmark::State& state) {
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(k), benchmark::Counter::kIsRate);
+  ReportCpu(state, cpu_start_s, k);
 }
 BENCHMARK(BM_Render)
     ->ArgNames({"shadows", "msaa"})
@@ -80,6 +104,7 @@ void BM_Encode(benchmark::State& state) {
   std::vector<Image> frames;
   for (int k = 0; k < 30; ++k) frames.push_back(renderer.Render({Pose(k)}, camera));
   int64_t encoded = 0;
+  const double cpu_start_s = ProcessCpuSeconds();
   for (auto _ : state) {
     VideoOptions video;
     VideoWriter writer(OutputPath(), video);
@@ -89,6 +114,7 @@ void BM_Encode(benchmark::State& state) {
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(encoded), benchmark::Counter::kIsRate);
+  ReportCpu(state, cpu_start_s, encoded);
   std::filesystem::remove(OutputPath());
 }
 BENCHMARK(BM_Encode)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -102,6 +128,7 @@ void BM_RenderAndEncode(benchmark::State& state) {
   Image image;
   renderer.Render({Pose(0)}, camera, overlay, &image);
   int64_t frames = 0;
+  const double cpu_start_s = ProcessCpuSeconds();
   for (auto _ : state) {
     VideoOptions video;
     VideoWriter writer(OutputPath(), video);
@@ -115,6 +142,7 @@ void BM_RenderAndEncode(benchmark::State& state) {
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  ReportCpu(state, cpu_start_s, frames);
   std::filesystem::remove(OutputPath());
 }
 BENCHMARK(BM_RenderAndEncode)->Unit(benchmark::kMillisecond)->UseRealTime();
