@@ -32,6 +32,8 @@ void AddClipsCommand(CLI::App& app);
 
 /// `rehearse scenario check FILES...`: loads scenarios and prints their timelines.
 void AddScenarioCommand(CLI::App& app);
+/// `rehearse render MOTION -o OUT.mp4`: a joint trajectory rendered to video (and stills).
+void AddRenderCommand(CLI::App& app);
 
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   rehearse::apps::AddFaceCommand(app);
   rehearse::apps::AddClipsCommand(app);
   rehearse::apps::AddScenarioCommand(app);
+  rehearse::apps::AddRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
