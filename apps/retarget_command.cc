@@ -3,11 +3,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/common/atomic_file.h"
 #include "core/motion/retarget.h"
@@ -27,6 +29,9 @@ struct RetargetArgs {
   double npy_fps = 20.0;
   int sample = 0;
   double bvh_scale = 0.0;
+  bool no_ga = false;
+  double speed_limit = 0.95;
+  std::optional<uint64_t> seed;
 };
 
 int RunRetarget(const RetargetArgs& args) {
@@ -37,13 +42,16 @@ int RunRetarget(const RetargetArgs& args) {
       args.retarget_config.empty()
           ? (std::filesystem::path(args.robot).parent_path() / "retarget.yaml").string()
           : args.retarget_config;
-  const core::RetargetConfig config = core::LoadRetargetConfig(config_path, model);
+  core::RetargetConfig config = core::LoadRetargetConfig(config_path, model);
+  if (args.no_ga) config.ga.enabled = false;
+  if (args.seed) config.seed = *args.seed;
   const core::HumanMotion motion =
       core::ReadHumanMotion(args.input, args.npy_fps, args.sample, args.bvh_scale);
   const core::JointMap map = args.joint_map.empty() ? core::DetectJointMap(motion.skeleton)
                                                     : core::LoadJointMap(args.joint_map);
   core::RetargetOptions options;
   options.fps = args.fps;
+  options.speed_limit_fraction = args.speed_limit;
   const core::RetargetResult result = core::Retarget(motion, model, config, map, options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -59,33 +67,20 @@ int RunRetarget(const RetargetArgs& args) {
                 std::string(core::GaitModeName(s.mode)).c_str(), s.first_frame / motion.fps,
                 s.last_frame / motion.fps, s.mean_speed_m_s, s.mean_yaw_rate_rad_s);
   }
-  std::printf("\nkey-point error after IK: mean %.2f cm, max %.2f cm\n", 100 * result.mean_error_m,
-              100 * result.max_error_m);
+  PrintRetargetFigures(result);
   for (const std::string& note : result.notes) std::printf("note: %s\n", note.c_str());
   std::printf("took %.2f s (%.0f frames/s)\n", seconds, motion.num_frames() / seconds);
 
   if (!args.report.empty()) {
-    nlohmann::json segments = nlohmann::json::array();
-    for (const core::GaitSegment& s : result.segments) {
-      segments.push_back({{"mode", core::GaitModeName(s.mode)},
-                          {"first_frame", s.first_frame},
-                          {"last_frame", s.last_frame},
-                          {"mean_speed_m_s", s.mean_speed_m_s},
-                          {"mean_yaw_rate_rad_s", s.mean_yaw_rate_rad_s}});
-    }
-    const nlohmann::json report = {{"input", args.input},
-                                   {"output", args.output},
-                                   {"robot", model.name()},
-                                   {"joint_map", map.name},
-                                   {"input_frames", motion.num_frames()},
-                                   {"input_fps", motion.fps},
-                                   {"output_frames", result.trajectory.num_frames()},
-                                   {"segments", segments},
-                                   {"mean_error_m", result.mean_error_m},
-                                   {"max_error_m", result.max_error_m},
-                                   {"frame_error_m", result.frame_error_m},
-                                   {"notes", result.notes},
-                                   {"seconds", seconds}};
+    nlohmann::json report = RetargetFiguresJson(result);
+    report["input"] = args.input;
+    report["output"] = args.output;
+    report["robot"] = model.name();
+    report["joint_map"] = map.name;
+    report["input_frames"] = motion.num_frames();
+    report["input_fps"] = motion.fps;
+    report["frame_error_m"] = result.frame_error_m;
+    report["seconds"] = seconds;
     core::WriteFileAtomically(args.report, report.dump(2) + "\n");
   }
   return 0;
@@ -121,6 +116,16 @@ void AddRetargetCommand(CLI::App& app) {
       ->add_option("--bvh-scale", args->bvh_scale,
                    "Metres per BVH unit (default: detected from the skeleton's height)")
       ->check(CLI::NonNegativeNumber);
+  command->add_flag("--no-ga", args->no_ga,
+                    "Skip the genetic local search after the IK (retarget.yaml 'ga:')");
+  command
+      ->add_option("--speed-limit", args->speed_limit,
+                   "Final joint-speed pass: keep every joint within this fraction of its URDF "
+                   "velocity limit (0: off)")
+      ->default_val(0.95)
+      ->check(CLI::Range(0.0, 1.0));
+  command->add_option("--seed", args->seed,
+                      "Seed of the genetic local search (default: retarget.yaml 'seed:')");
   command->callback([args] {
     SetSelected([args] { return ReportErrors([args] { return RunRetarget(*args); }); });
   });

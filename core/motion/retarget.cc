@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "core/motion/bvh_reader.h"
+#include "core/motion/genetic_search.h"
 #include "core/motion/npy_reader.h"
 #include "core/motion/upper_body_ik.h"
 #include "core/robot/kinematics.h"
@@ -107,15 +110,29 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   result.segments = ClassifyGait(root_xy, yaw, motion.fps, options.gait);
 
   // Base per frame: held still through a standing segment (a fixed stance), following the
-  // pelvis path while walking or turning.
+  // pelvis path while walking or turning. A moving segment carries on from where the base
+  // stood (the offset from the human path is kept), so a segment change never makes it jump.
   std::vector<BasePose> bases(static_cast<size_t>(frames));
+  // Each segment's path is the human's from the segment start, rotated by the heading offset
+  // accumulated so far and started where the base stood.
   for (const GaitSegment& segment : result.segments) {
+    const auto first = static_cast<size_t>(segment.first_frame);
+    Eigen::Vector2d start_xy = root_xy[first];
+    double offset_yaw = 0.0;
+    if (first > 0) {
+      const BasePose& before = bases[first - 1];
+      const Eigen::Matrix3d R = before.orientation.toRotationMatrix();
+      start_xy = before.position_m.head<2>();
+      offset_yaw = std::atan2(R(1, 0), R(0, 0)) - yaw[first];
+    }
+    const Eigen::Rotation2Dd turn(offset_yaw);
     for (int f = segment.first_frame; f <= segment.last_frame; ++f) {
-      const int source = segment.mode == GaitMode::kStanding ? segment.first_frame : f;
+      const auto source =
+          static_cast<size_t>(segment.mode == GaitMode::kStanding ? segment.first_frame : f);
       BasePose& base = bases[static_cast<size_t>(f)];
-      base.position_m << root_xy[static_cast<size_t>(source)], options.standing_root_height_m;
-      base.orientation =
-          Eigen::AngleAxisd(yaw[static_cast<size_t>(source)], Eigen::Vector3d::UnitZ());
+      base.position_m << start_xy + turn * (root_xy[source] - root_xy[first]),
+          options.standing_root_height_m;
+      base.orientation = Eigen::AngleAxisd(yaw[source] + offset_yaw, Eigen::Vector3d::UnitZ());
     }
   }
   bool moving = false;
@@ -127,6 +144,14 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   IkOptions ik_options;
   ik_options.joints = config.ik_joints;
   const UpperBodyIk ik(model, ik_options);
+  std::optional<GeneticLocalSearch> ga;
+  if (config.ga.enabled) ga.emplace(model, config.ga);
+  result.ga.enabled = config.ga.enabled;
+  result.ga.seed = config.seed;
+  for (const GaStage& stage : config.ga.stages) result.ga.stages.push_back(stage.name);
+  result.ga.mean_f_before.assign(config.ga.stages.size(), 0.0);
+  result.ga.mean_f_after.assign(config.ga.stages.size(), 0.0);
+
   const std::vector<double> lengths = RobotSegmentLengths(model, config);
   const int root_marker = config.key_points.front().robot_marker;
   // Where the root key point sits in the root link frame (the waist centre on humanoid58).
@@ -140,38 +165,115 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   out.source = motion.source;
   Eigen::VectorXd q = model.default_positions();
   std::vector<Eigen::Isometry3d> X_world_link;
-  std::vector<MarkerTarget> targets;
-  double sum_error = 0.0;
-  int count_error = 0;
+  std::vector<std::vector<MarkerTarget>> frame_targets(static_cast<size_t>(frames));
+  const double dt = 1.0 / motion.fps;
+  const Eigen::VectorXd max_step =
+      std::max(options.ik_speed_fraction, 1e-6) * dt * model.velocity_limits();
+  double ik_sum = 0.0;
+  int ik_count = 0;
+  double rounds = 0.0;
+  auto marker_errors = [&](const Eigen::Isometry3d& X_world_root, const Eigen::VectorXd& config_q,
+                           const std::vector<MarkerTarget>& targets, double* sum, double* max) {
+    ForwardKinematics(model, X_world_root, config_q, &X_world_link);
+    for (const MarkerTarget& target : targets) {
+      const double error =
+          (MarkerPosition(model, X_world_link, target.marker) - target.p_world).norm();
+      *sum += error;
+      *max = std::max(*max, error);
+    }
+  };
   for (int f = 0; f < frames; ++f) {
     const Eigen::Isometry3d X_world_root = bases[static_cast<size_t>(f)].ToIsometry();
+    // The human's key points turned about its root by the difference between the base heading
+    // and the human's (the base holds its heading while standing), so the upper body keeps its
+    // pose relative to the pelvis.
+    const Eigen::Matrix3d R_base = bases[static_cast<size_t>(f)].orientation.toRotationMatrix();
+    const double heading_offset =
+        std::atan2(R_base(1, 0), R_base(0, 0)) - yaw[static_cast<size_t>(f)];
+    const Eigen::Matrix3Xd& p_human = human[static_cast<size_t>(f)];
+    const Eigen::Vector3d p_human_root = p_human.col(0);
+    const Eigen::Matrix3Xd turned =
+        (Eigen::AngleAxisd(heading_offset, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+         (p_human.colwise() - p_human_root))
+            .colwise() +
+        p_human_root;
     const Eigen::Matrix3Xd adapted =
-        AdaptShape(human[static_cast<size_t>(f)], config, lengths, X_world_root * p_root_marker);
-    targets.clear();
+        AdaptShape(turned, config, lengths, X_world_root * p_root_marker);
+    std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
     for (size_t k = 0; k < config.key_points.size(); ++k) {
       if (config.key_points[k].weight <= 0.0) continue;
       targets.push_back({config.key_points[k].robot_marker,
                          adapted.col(static_cast<Eigen::Index>(k)), config.key_points[k].weight});
     }
-    // Warm-started from the previous frame; when that lands far off (a local minimum the arm
-    // twisted into), a second solve from the default pose usually finds the right basin.
-    IkResult solved = ik.Solve(X_world_root, targets, {}, q, q);
+    // Warm-started from the previous frame, and after the first frame no joint moves faster
+    // than ik_speed_fraction of its limit. When that lands far off (a local minimum the arm
+    // twisted into), a solve from the default pose finds the right basin; the frame then moves
+    // toward that solution at the allowed speed instead of jumping to it.
+    const Eigen::VectorXd* bound = f > 0 && options.ik_speed_fraction > 0.0 ? &max_step : nullptr;
+    IkResult solved = ik.Solve(X_world_root, targets, {}, q, q, bound);
     if (solved.max_error_m > kRestartError_m) {
-      IkResult fresh = ik.Solve(X_world_root, targets, {}, model.default_positions(), q);
-      if (fresh.rms_error_m < solved.rms_error_m) solved = std::move(fresh);
+      const IkResult fresh = ik.Solve(X_world_root, targets, {}, model.default_positions(), q);
+      if (fresh.rms_error_m < solved.rms_error_m) {
+        // Moving toward the better basin may cost error for a frame or two; it is taken
+        // whenever that basin is better, so the arm does not stay in the worse one.
+        solved = bound != nullptr ? ik.Solve(X_world_root, targets, {}, fresh.q, q, bound) : fresh;
+      }
     }
-    q = solved.q;
+    marker_errors(X_world_root, solved.q, targets, &ik_sum, &result.ik_max_error_m);
+    ik_count += static_cast<int>(targets.size());
+    if (ga) {
+      const Eigen::VectorXd q_previous = q;
+      // One stream per frame, so a frame's search does not depend on how many numbers the
+      // frames before it drew.
+      const uint64_t frame_seed =
+          config.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(f + 1));
+      const GaFrameResult refined = ga->Refine(X_world_root, targets, {}, solved.q,
+                                               f > 0 ? &q_previous : nullptr, dt, frame_seed);
+      for (size_t s = 0; s < refined.f_before.size(); ++s) {
+        result.ga.mean_f_before[s] += refined.f_before[s] / frames;
+        result.ga.mean_f_after[s] += refined.f_after[s] / frames;
+      }
+      result.ga.frames_searched += refined.rounds > 0 ? 1 : 0;
+      rounds += refined.rounds;
+      result.ga.evaluations += refined.evaluations;
+      q = refined.q;
+    } else {
+      q = solved.q;
+    }
     out.positions.row(f) = q.transpose();
     out.times_s.push_back(f / motion.fps);
-
-    ForwardKinematics(model, X_world_root, q, &X_world_link);
-    double frame_sum = 0.0;
-    for (const MarkerTarget& target : targets) {
-      const double error =
-          (MarkerPosition(model, X_world_link, target.marker) - target.p_world).norm();
-      frame_sum += error;
-      result.max_error_m = std::max(result.max_error_m, error);
+  }
+  result.ik_mean_error_m = ik_count > 0 ? ik_sum / ik_count : 0.0;
+  result.ga.mean_rounds = rounds / frames;
+  if (options.speed_limit_fraction > 0.0) {
+    result.speed_limit =
+        LimitJointSpeed(&out, model.velocity_limits(), options.speed_limit_fraction);
+    if (result.speed_limit.frames_limited > 0) {
+      std::string joints;
+      for (const std::string& j : result.speed_limit.joints)
+        joints += (joints.empty() ? "" : ", ") + j;
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "joint-speed pass held back %d value(s) in %d frame(s) (worst step %.1fx the "
+                    "allowed speed): ",
+                    result.speed_limit.values_limited, result.speed_limit.frames_limited,
+                    result.speed_limit.worst_ratio);
+      result.notes.push_back(text + joints);
     }
+  }
+
+  if (options.smoothing_s > 0.0) {
+    SmoothTrajectory(&out, static_cast<int>(std::lround(0.5 * options.smoothing_s * motion.fps)));
+  }
+
+  // Marker errors of the output as written.
+  double sum_error = 0.0;
+  int count_error = 0;
+  for (int f = 0; f < frames; ++f) {
+    const std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
+    double frame_sum = 0.0;
+    marker_errors(bases[static_cast<size_t>(f)].ToIsometry(), out.positions.row(f).transpose(),
+                  targets, &frame_sum, &result.max_error_m);
     result.frame_error_m.push_back(
         targets.empty() ? 0.0 : frame_sum / static_cast<double>(targets.size()));
     sum_error += frame_sum;

@@ -6,6 +6,7 @@
 #include "core/motion/gait.h"
 #include "core/motion/human_motion.h"
 #include "core/motion/shape_adaptation.h"
+#include "core/motion/speed_limit.h"
 #include "core/robot/robot_model.h"
 #include "core/trajectory/joint_trajectory.h"
 
@@ -23,6 +24,33 @@ struct RetargetOptions {
   double fps = 0.0;
   /// Height of the robot's root (pelvis) when standing (m): the base height of the output.
   double standing_root_height_m = 0.93;
+  /// After the first frame, the IK moves no joint faster than this fraction of its URDF
+  /// velocity limit from the frame before (a basin change is spread over frames instead of
+  /// jumping); 0 leaves the IK unbounded.
+  double ik_speed_fraction = 0.0;
+  /// Zero-phase smoothing of the joint tracks after the speed pass (SmoothTrajectory), over a
+  /// window of this length (s); it removes frame-to-frame jitter (mocap noise, the genetic
+  /// search's last millimetres) that would show as acceleration; 0 turns it off.
+  double smoothing_s = 0.1;
+  /// The final joint-speed pass (LimitJointSpeed) keeps every coordinate within this fraction
+  /// of its URDF velocity limit; 0 turns the pass off.
+  double speed_limit_fraction = 0.95;
+};
+
+/// What the genetic local search did over a motion.
+struct GaSummary {
+  bool enabled = false;
+  uint64_t seed = 0;
+  /// Stage names, and per stage the mean over frames of f before its first run and after its
+  /// last run (the paper's Eq. 4, see GaFitness).
+  std::vector<std::string> stages;
+  std::vector<double> mean_f_before;
+  std::vector<double> mean_f_after;
+  /// Frames where the IK result missed a threshold (so the search ran), and the rounds run.
+  int frames_searched = 0;
+  double mean_rounds = 0.0;
+  /// Fitness evaluations (one forward kinematics each) over the whole motion.
+  long long evaluations = 0;
 };
 
 /// The retargeted motion and what it took.
@@ -30,18 +58,29 @@ struct RetargetResult {
   /// All joints of the robot (fingers and legs at their default), with a base trajectory.
   JointTrajectory trajectory;
   std::vector<GaitSegment> segments;
-  /// Mean key-point error per input frame after IK (m), and over the whole motion.
+  /// Mean key-point error per input frame of the output (after IK, genetic search and the
+  /// speed pass) (m), and mean and largest over the whole motion.
   std::vector<double> frame_error_m;
   double mean_error_m = 0.0;
   double max_error_m = 0.0;
+  /// The same figures for the IK result alone, before the genetic search (m).
+  double ik_mean_error_m = 0.0;
+  double ik_max_error_m = 0.0;
+  GaSummary ga;
+  /// What the final joint-speed pass changed (nothing when every step was within limits).
+  SpeedLimitReport speed_limit;
   /// Remarks for the report (e.g. which gait the legs got).
   std::vector<std::string> notes;
 };
 
 /// Human motion → robot joint trajectory: gait classification of the root path, shape
-/// adaptation of the key points to the robot's segment lengths, and per-frame upper-body IK
-/// (core/motion/upper_body_ik.h) warm-started from the previous frame. The base follows the
-/// human pelvis over the floor and its heading (from the hips), at the standing root height;
+/// adaptation of the key points to the robot's segment lengths, per-frame upper-body IK
+/// (core/motion/upper_body_ik.h) warm-started from the previous frame, the genetic local
+/// search (config.ga, seeded with config.seed; core/motion/genetic_search.h) and a final
+/// joint-speed pass (options.speed_limit_fraction). The output stays within the joint
+/// position limits. The base follows the human pelvis over the floor and its heading (from
+/// the hips), at the standing root height, held still through standing segments and moving on
+/// from where it stood (no jump at a segment change);
 /// the legs hold the robot's standing stance in every segment (walking and turning segments
 /// are reported; their stepping is the gait controller's, so the base trajectory is written
 /// for the physics replay to assist). Throws std::runtime_error when the map lacks a joint.

@@ -1,6 +1,8 @@
 #include "core/motion/shape_adaptation.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -45,6 +47,100 @@ std::string Scalar(const std::string& file, const YAML::Node& node, const std::s
   return node[key].Scalar();
 }
 
+double Number(const std::string& file, const YAML::Node& node, const std::string& key, double min,
+              bool min_exclusive) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value) ||
+      (min_exclusive ? !(value > min) : !(value >= min))) {
+    FailAt(file, node,
+           "key '" + key + "': expected a number " + (min_exclusive ? "> " : ">= ") +
+               std::to_string(min) + ", found '" + (node.IsScalar() ? node.Scalar() : "?") + "'");
+  }
+  return value;
+}
+
+int Integer(const std::string& file, const YAML::Node& node, const std::string& key, int min) {
+  int value = 0;
+  if (!node.IsScalar() || !YAML::convert<int>::decode(node, value) || value < min) {
+    FailAt(file, node,
+           "key '" + key + "': expected an integer >= " + std::to_string(min) + ", found '" +
+               (node.IsScalar() ? node.Scalar() : "?") + "'");
+  }
+  return value;
+}
+
+// The `ga:` block: every key optional, defaults from GaOptions.
+GaOptions LoadGaOptions(const std::string& file, const YAML::Node& node, const RobotModel& model) {
+  GaOptions ga;
+  if (!node.IsMap()) FailAt(file, node, "key 'ga': expected a map");
+  RequireKeys(
+      file, node,
+      {"enabled", "population", "generations", "max_rounds", "mutation_rad", "search_radius_rad",
+       "speed_fraction", "smoothness_weight", "orientation_m_per_rad", "stages"},
+      "ga");
+  if (node["enabled"]) {
+    if (!YAML::convert<bool>::decode(node["enabled"], ga.enabled)) {
+      FailAt(file, node["enabled"], "key 'ga.enabled': expected true or false");
+    }
+  }
+  if (node["population"]) ga.population = Integer(file, node["population"], "ga.population", 4);
+  if (node["generations"]) {
+    ga.generations = Integer(file, node["generations"], "ga.generations", 1);
+  }
+  if (node["max_rounds"]) ga.max_rounds = Integer(file, node["max_rounds"], "ga.max_rounds", 1);
+  if (node["mutation_rad"]) {
+    ga.mutation_rad = Number(file, node["mutation_rad"], "ga.mutation_rad", 0.0, true);
+  }
+  if (node["search_radius_rad"]) {
+    ga.search_radius_rad =
+        Number(file, node["search_radius_rad"], "ga.search_radius_rad", 0.0, true);
+  }
+  if (node["speed_fraction"]) {
+    ga.speed_fraction = Number(file, node["speed_fraction"], "ga.speed_fraction", 0.0, true);
+  }
+  if (node["smoothness_weight"]) {
+    ga.smoothness_weight =
+        Number(file, node["smoothness_weight"], "ga.smoothness_weight", 0.0, false);
+  }
+  if (node["orientation_m_per_rad"]) {
+    ga.orientation_m_per_rad =
+        Number(file, node["orientation_m_per_rad"], "ga.orientation_m_per_rad", 0.0, false);
+  }
+  if (node["stages"]) {
+    const YAML::Node stages = node["stages"];
+    if (!stages.IsSequence() || stages.size() == 0) {
+      FailAt(file, stages,
+             "key 'ga.stages': expected a non-empty list of {name, joints, threshold}");
+    }
+    for (const YAML::Node& entry : stages) {
+      if (!entry.IsMap()) FailAt(file, entry, "ga.stages: expected {name, joints, threshold}");
+      RequireKeys(file, entry, {"name", "joints", "threshold"}, "ga stage");
+      GaStage stage;
+      stage.name = Scalar(file, entry, "name");
+      const YAML::Node joints = entry["joints"];
+      if (!joints || !joints.IsSequence() || joints.size() == 0) {
+        FailAt(file, entry,
+               "ga stage '" + stage.name + "': key 'joints': expected a list of names");
+      }
+      for (const YAML::Node& joint : joints) {
+        if (model.FindPosition(joint.Scalar()) < 0) {
+          FailAt(file, joint,
+                 "ga stage '" + stage.name + "': '" + joint.Scalar() +
+                     "' is not a moving joint of robot '" + model.name() + "'");
+        }
+        stage.joints.push_back(joint.Scalar());
+      }
+      if (entry["threshold"]) {
+        stage.threshold = Number(file, entry["threshold"], "threshold", 0.0, false);
+      }
+      ga.stages.push_back(std::move(stage));
+    }
+  } else {
+    ga.stages = DefaultGaStages();
+  }
+  return ga;
+}
+
 }  // namespace
 
 int RetargetConfig::Find(const std::string& name) const {
@@ -57,7 +153,7 @@ int RetargetConfig::Find(const std::string& name) const {
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
   const YAML::Node root = LoadYaml(path, "retarget config");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
-  RequireKeys(path, root, {"key_points", "ik_joints"}, "top level");
+  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed"}, "top level");
   RetargetConfig config;
   config.source = path;
   const YAML::Node points = root["key_points"];
@@ -114,6 +210,19 @@ RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& mod
              "ik_joints: '" + name + "' is not a moving joint of robot '" + model.name() + "'");
     }
     config.ik_joints.push_back(name);
+  }
+  if (root["ga"]) {
+    config.ga = LoadGaOptions(path, root["ga"], model);
+  } else {
+    config.ga.stages = DefaultGaStages();
+  }
+  if (root["seed"]) {
+    unsigned long long seed = 0;
+    if (!root["seed"].IsScalar() ||
+        !YAML::convert<unsigned long long>::decode(root["seed"], seed)) {
+      FailAt(path, root["seed"], "key 'seed': expected a non-negative integer");
+    }
+    config.seed = seed;
   }
   return config;
 }

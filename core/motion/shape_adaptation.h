@@ -1,11 +1,13 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/motion/genetic_search.h"
 #include "core/motion/human_motion.h"
 #include "core/robot/robot_model.h"
 
@@ -28,6 +30,11 @@ struct RetargetConfig {
   std::vector<KeyPoint> key_points;
   /// Coordinates the per-frame IK solves, by joint name.
   std::vector<std::string> ik_joints;
+  /// The genetic local search after the IK (`ga:`; absent keys keep the GaOptions defaults).
+  GaOptions ga;
+  /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
+  /// give the same output.
+  uint64_t seed = 1;
   std::string source;
 
   int Find(const std::string& name) const;
@@ -35,7 +42,8 @@ struct RetargetConfig {
 
 /// Reads a retarget.yaml and resolves it against the robot. Throws std::runtime_error
 /// "FILE:LINE: ..." on unknown keys, a parent that is not an earlier key point, a marker the
-/// robot lacks, an unknown or fixed ik joint, or a missing root.
+/// robot lacks, an unknown or fixed ik joint, a missing root, or a `ga:` value out of range
+/// (see retarget.yaml) or naming a joint the robot lacks.
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model);
 
 /// Which human skeleton joint stands for each key point, plus "left_hip" and "right_hip",

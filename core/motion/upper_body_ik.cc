@@ -328,8 +328,8 @@ UpperBodyIk::~UpperBodyIk() = default;
 IkResult UpperBodyIk::Solve(const Eigen::Isometry3d& X_world_root,
                             const std::vector<MarkerTarget>& markers,
                             const std::vector<OrientationTarget>& orientations,
-                            const Eigen::VectorXd& q_seed,
-                            const Eigen::VectorXd& q_previous) const {
+                            const Eigen::VectorXd& q_seed, const Eigen::VectorXd& q_previous,
+                            const Eigen::VectorXd* max_step) const {
   const int nq = model_.num_positions();
   if (q_seed.size() != nq || q_previous.size() != nq) {
     throw std::invalid_argument("UpperBodyIk::Solve: q_seed and q_previous must have " +
@@ -375,16 +375,32 @@ IkResult UpperBodyIk::Solve(const Eigen::Isometry3d& X_world_root,
     }
   }
 
+  if (max_step != nullptr &&
+      (max_step->size() != nq || !(max_step->array() > 0.0).all() || !max_step->allFinite())) {
+    throw std::invalid_argument("UpperBodyIk::Solve: max_step must have " + std::to_string(nq) +
+                                " finite values > 0");
+  }
+
   Impl& impl = *impl_;
   Kinematics& kin = impl.kinematics;
   const size_t n = solved_.size();
   kin.X_world_root = X_world_root;
   kin.q = q_seed;
   Eigen::VectorXd x_previous(static_cast<Eigen::Index>(n));
+  Eigen::VectorXd lower = impl.lower;
+  Eigen::VectorXd upper = impl.upper;
   for (size_t k = 0; k < n; ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
-    kin.x[k] = std::clamp(q_seed[solved_[k]], impl.lower[kk], impl.upper[kk]);
     x_previous[kk] = q_previous[solved_[k]];
+    if (max_step != nullptr && lower[kk] < upper[kk]) {
+      // Within the limits and the step; a previous value outside the limits only narrows
+      // toward the nearest limit, never to an empty range.
+      const double step = (*max_step)[solved_[k]];
+      const double centre = std::clamp(x_previous[kk], lower[kk], upper[kk]);
+      lower[kk] = std::max(lower[kk], centre - step);
+      upper[kk] = std::min(upper[kk], centre + step);
+    }
+    kin.x[k] = std::clamp(q_seed[solved_[k]], lower[kk], upper[kk]);
   }
 
   IkResult result;
@@ -419,8 +435,8 @@ IkResult UpperBodyIk::Solve(const Eigen::Isometry3d& X_world_root,
       const auto kk = static_cast<Eigen::Index>(k);
       const auto index = static_cast<int>(k);
       if (impl.lower[kk] == impl.upper[kk]) continue;
-      if (std::isfinite(impl.lower[kk])) problem.SetParameterLowerBound(x, index, impl.lower[kk]);
-      if (std::isfinite(impl.upper[kk])) problem.SetParameterUpperBound(x, index, impl.upper[kk]);
+      if (std::isfinite(lower[kk])) problem.SetParameterLowerBound(x, index, lower[kk]);
+      if (std::isfinite(upper[kk])) problem.SetParameterUpperBound(x, index, upper[kk]);
     }
     if (!impl.pinned.empty()) {
       problem.SetManifold(x, new ceres::SubsetManifold(static_cast<int>(n), impl.pinned));

@@ -89,9 +89,15 @@ class UpperBodyIk {
   /// `q_previous` (same size) is what the smoothness term pulls toward. Throws
   /// std::invalid_argument for a wrong vector size, a marker or link index out of range, or a
   /// non-finite target, weight or seed value. Prints nothing.
+  ///
+  /// `max_step` (optional, size num_positions(), every value > 0) narrows the bounds of each
+  /// solved coordinate k to [q_previous[k] − max_step[k], q_previous[k] + max_step[k]] within
+  /// its limits: with max_step = velocity limit · dt the result never moves a joint faster than
+  /// its limit from q_previous (which must then be within the limits).
   IkResult Solve(const Eigen::Isometry3d& X_world_root, const std::vector<MarkerTarget>& markers,
                  const std::vector<OrientationTarget>& orientations, const Eigen::VectorXd& q_seed,
-                 const Eigen::VectorXd& q_previous) const;
+                 const Eigen::VectorXd& q_previous,
+                 const Eigen::VectorXd* max_step = nullptr) const;
 
   /// Coordinates of q solved for, in order.
   const std::vector<int>& solved_coordinates() const { return solved_; }

@@ -27,3 +27,40 @@ ik_joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
             right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint,
             right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
             right_wrist_pitch_joint]
+# ga: the genetic local search after the IK (the paper's Algorithm 1). Each stage is a
+#   real-coded GA over its joints (elitist, so it never makes the fitness worse), minimising
+#   f = 1 - 1/(N+M) [sum_j exp(-|p_j - p^_j|) + sum_m exp(-orientation_m_per_rad * angle_m)]
+#   over the N weighted key points and the M orientation targets (f ~ mean error in metres for
+#   small errors). Rounds of all stages repeat until every stage's f <= its threshold F_i or
+#   max_rounds. Genes stay within the joint limits, within search_radius_rad of the IK result
+#   and within speed_fraction * velocity limit * dt of the previous frame (no velocity spikes);
+#   smoothness_weight * sum (q - q_prev)^2 [rad^2] is added to what the GA minimises.
+#   Every key is optional; the values below are the defaults. `rehearse retarget --no-ga`
+#   turns it off; `--seed` overrides seed.
+ga:
+  enabled: true
+  population: 16
+  generations: 8
+  max_rounds: 2
+  mutation_rad: 0.04
+  search_radius_rad: 0.25
+  speed_fraction: 0.8
+  smoothness_weight: 0.01
+  orientation_m_per_rad: 0.1
+  stages:
+    - name: body
+      joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
+               head_yaw_joint, head_roll_joint, head_pitch_joint]
+      threshold: 0.001
+    - name: elbow
+      joints: [left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint,
+               right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint]
+      threshold: 0.001
+    - name: wrist
+      joints: [left_elbow_pitch_joint, left_wrist_yaw_joint, left_wrist_roll_joint,
+               left_wrist_pitch_joint,
+               right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
+               right_wrist_pitch_joint]
+      threshold: 0.001
+# seed: random seed of the genetic search (same input + config + seed = same output).
+seed: 1

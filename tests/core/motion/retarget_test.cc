@@ -1,6 +1,7 @@
 #include "core/motion/retarget.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -102,6 +103,106 @@ TEST(RetargetTest, RealMotionStaysWithinJointLimits) {
   }
   EXPECT_GE(result.segments.size(), 2u) << "the clip walks and turns";
   EXPECT_EQ(result.segments.back().last_frame, motion.num_frames() - 1);
+}
+
+// Every coordinate within its position limits and every frame-to-frame step within its URDF
+// velocity limit.
+void ExpectWithinPositionAndVelocityLimits(const JointTrajectory& out) {
+  const Eigen::VectorXd lower = Humanoid().lower_limits();
+  const Eigen::VectorXd upper = Humanoid().upper_limits();
+  const Eigen::VectorXd velocity = Humanoid().velocity_limits();
+  ASSERT_EQ(out.num_joints(), Humanoid().num_positions());
+  for (int f = 0; f < out.num_frames(); ++f) {
+    for (int k = 0; k < out.num_joints(); ++k) {
+      ASSERT_GE(out.positions(f, k), lower[k]) << out.joint_names[static_cast<size_t>(k)];
+      ASSERT_LE(out.positions(f, k), upper[k]) << out.joint_names[static_cast<size_t>(k)];
+      if (f == 0) continue;
+      const double dt =
+          out.times_s[static_cast<size_t>(f)] - out.times_s[static_cast<size_t>(f - 1)];
+      ASSERT_LE(std::abs(out.positions(f, k) - out.positions(f - 1, k)) / dt,
+                velocity[k] * (1.0 + 1e-9))
+          << out.joint_names[static_cast<size_t>(k)] << " at frame " << f;
+    }
+  }
+}
+
+TEST(RetargetTest, GeneticSearchIsSeededAndDoesNotLoseAccuracy) {
+  const HumanMotion motion = RobotAsHuman(60, 30.0);
+  const JointMap map = DetectJointMap(motion.skeleton);
+  // Targets the IK meets exactly need no search; a shorter robot arm (scaled lengths come from
+  // the robot, so offset the human wrist instead) leaves residuals for it.
+  HumanMotion off = motion;
+  const int wrist = off.skeleton.Find("right_wrist");
+  for (Eigen::Matrix3Xd& p : off.positions_m) p.col(wrist) += Eigen::Vector3d(0.0, -0.04, 0.03);
+  const RetargetResult a = Retarget(off, Humanoid(), Config(), map);
+  const RetargetResult b = Retarget(off, Humanoid(), Config(), map);
+  RetargetConfig other_seed = Config();
+  other_seed.seed = 99;
+  const RetargetResult c = Retarget(off, Humanoid(), other_seed, map);
+  RetargetConfig no_ga = Config();
+  no_ga.ga.enabled = false;
+  const RetargetResult d = Retarget(off, Humanoid(), no_ga, map);
+
+  ASSERT_TRUE(a.ga.enabled);
+  EXPECT_EQ(a.trajectory.positions, b.trajectory.positions);
+  EXPECT_NE(a.trajectory.positions, c.trajectory.positions);
+  EXPECT_EQ(a.ga.stages, (std::vector<std::string>{"body", "elbow", "wrist"}));
+  EXPECT_GT(a.ga.frames_searched, 0);
+  EXPECT_GT(a.ga.evaluations, 0);
+  for (size_t s = 0; s < a.ga.stages.size(); ++s) {
+    EXPECT_LE(a.ga.mean_f_after[s], a.ga.mean_f_before[s] + 1e-12) << a.ga.stages[s];
+  }
+  EXPECT_LT(a.ga.mean_f_after.back(), a.ga.mean_f_before.front());
+  EXPECT_LE(a.mean_error_m, d.mean_error_m + 1e-3);
+  EXPECT_FALSE(d.ga.enabled);
+  EXPECT_EQ(d.ga.evaluations, 0);
+  ExpectWithinPositionAndVelocityLimits(a.trajectory);
+}
+
+TEST(RetargetTest, AJumpInTheInputIsSpreadAtTheAllowedSpeedAndReported) {
+  // The arm swings from one side to the other within a frame: beyond human speed, so the
+  // joint-speed pass acts, and says so.
+  HumanMotion motion = RobotAsHuman(60, 30.0);
+  const int elbow = motion.skeleton.Find("right_elbow");
+  const int wrist = motion.skeleton.Find("right_wrist");
+  const int shoulder = motion.skeleton.Find("right_shoulder");
+  for (int f = 30; f < 60; ++f) {
+    Eigen::Matrix3Xd& p = motion.positions_m[static_cast<size_t>(f)];
+    // Arm straight forward.
+    p.col(elbow) = p.col(shoulder) + Eigen::Vector3d(0.25, 0.0, 0.0);
+    p.col(wrist) = p.col(shoulder) + Eigen::Vector3d(0.5, 0.0, 0.0);
+  }
+  const RetargetResult result =
+      Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton));
+  EXPECT_GT(result.speed_limit.frames_limited, 0);
+  EXPECT_GT(result.speed_limit.worst_ratio, 1.0);
+  EXPECT_FALSE(result.speed_limit.joints.empty());
+  bool noted = false;
+  for (const std::string& note : result.notes) noted |= note.find("joint-speed pass") == 0;
+  EXPECT_TRUE(noted);
+  ExpectWithinPositionAndVelocityLimits(result.trajectory);
+}
+
+TEST(RetargetTest, RealClipsStayWithinPositionAndVelocityLimits) {
+  const std::string shared = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/";
+  bool any = false;
+  for (const std::string name : {"humanml3d/012314.npy", "cmu/131_01.bvh"}) {
+    const std::string path = shared + name;
+    if (!std::filesystem::exists(path)) {
+      std::printf("skipping %s: third-party data absent\n", path.c_str());
+      continue;
+    }
+    any = true;
+    HumanMotion motion = ReadHumanMotion(path);
+    // The first 400 frames of the 120-fps CMU clip hold its worst IK basin change (near 2.5 s).
+    if (motion.num_frames() > 400) motion.positions_m.resize(400);
+    const RetargetResult result =
+        Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton));
+    SCOPED_TRACE(name);
+    ExpectWithinPositionAndVelocityLimits(result.trajectory);
+    EXPECT_LT(result.mean_error_m, 0.05);
+  }
+  if (!any) GTEST_SKIP() << "third-party data absent under " << shared;
 }
 
 TEST(RetargetTest, RefusesUnknownFileTypes) {

@@ -72,6 +72,42 @@ TEST(RetargetConfigTest, RefusesMalformedConfigs) {
   EXPECT_THAT(ConfigError("keypoints: []\n"), HasSubstr("unknown key 'keypoints'"));
 }
 
+TEST(RetargetConfigTest, ShippedGeneticSearchSettings) {
+  const RetargetConfig& config = Config();
+  EXPECT_TRUE(config.ga.enabled);
+  EXPECT_EQ(config.seed, 1u);
+  ASSERT_EQ(config.ga.stages.size(), 3u);
+  EXPECT_EQ(config.ga.stages[0].name, "body");
+  EXPECT_EQ(config.ga.stages[0].joints.size(), 6u);
+  EXPECT_EQ(config.ga.stages[1].joints.size(), 6u);
+  EXPECT_EQ(config.ga.stages[2].joints.size(), 8u);
+  EXPECT_DOUBLE_EQ(config.ga.stages[2].threshold, 0.001);
+  EXPECT_EQ(config.ga.population, 16);
+}
+
+TEST(RetargetConfigTest, RefusesMalformedGeneticSearchSettings) {
+  const std::string head =
+      "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\nik_joints: []\n";
+  EXPECT_THAT(ConfigError(head + "ga:\n  population: 2\n"),
+              HasSubstr(":5: key 'ga.population': expected an integer >= 4, found '2'"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  mutation_rad: -1\n"),
+              HasSubstr(":5: key 'ga.mutation_rad': expected a number > 0"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  popsize: 8\n"), HasSubstr("unknown key 'popsize'"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  stages:\n    - {name: body, joints: [tail_joint]}\n"),
+              HasSubstr(":6: ga stage 'body': 'tail_joint' is not a moving joint"));
+  EXPECT_THAT(ConfigError(head + "seed: minus one\n"),
+              HasSubstr(":4: key 'seed': expected a non-negative integer"));
+  // Accepted: a partial block keeps the other defaults.
+  const std::string path = ::testing::TempDir() + "/partial_ga_retarget.yaml";
+  std::ofstream(path) << head + "ga:\n  enabled: false\n  generations: 3\nseed: 42\n";
+  const RetargetConfig config = LoadRetargetConfig(path, Humanoid());
+  EXPECT_FALSE(config.ga.enabled);
+  EXPECT_EQ(config.ga.generations, 3);
+  EXPECT_EQ(config.ga.population, GaOptions{}.population);
+  EXPECT_EQ(config.ga.stages.size(), 3u);
+  EXPECT_EQ(config.seed, 42u);
+}
+
 TEST(ShapeAdaptationTest, RobotLengthsAndHumanDirections) {
   const std::vector<double> lengths = RobotSegmentLengths(Humanoid(), Config());
   EXPECT_EQ(lengths[0], 0.0);

@@ -1,0 +1,97 @@
+#include "apps/retarget_report.h"
+
+#include <cstdio>
+
+namespace rehearse::apps {
+namespace {
+
+// Mean over stages of the last stage's f: the fitness the search ends with.
+double FinalF(const std::vector<double>& per_stage) {
+  return per_stage.empty() ? 0.0 : per_stage.back();
+}
+
+}  // namespace
+
+void PrintRetargetFigures(const core::RetargetResult& result) {
+  std::printf("\nkey-point error: mean %.2f cm, max %.2f cm", 100 * result.mean_error_m,
+              100 * result.max_error_m);
+  if (result.ga.enabled) {
+    std::printf(" (IK alone: mean %.2f cm, max %.2f cm)", 100 * result.ik_mean_error_m,
+                100 * result.ik_max_error_m);
+  }
+  std::printf("\n");
+  if (!result.ga.enabled) {
+    std::printf("genetic search: off\n");
+  } else {
+    std::printf(
+        "genetic search (seed %llu): searched %d frame(s), %.2f round(s)/frame, %lld "
+        "evaluations\n",
+        static_cast<unsigned long long>(result.ga.seed), result.ga.frames_searched,
+        result.ga.mean_rounds, result.ga.evaluations);
+    for (size_t s = 0; s < result.ga.stages.size(); ++s) {
+      const double before = result.ga.mean_f_before[s];
+      const double after = result.ga.mean_f_after[s];
+      std::printf("  GA_%-8s mean f %.5f -> %.5f (%.1f%% lower)\n", result.ga.stages[s].c_str(),
+                  before, after, before > 0.0 ? 100.0 * (before - after) / before : 0.0);
+    }
+  }
+  if (result.speed_limit.frames_limited == 0) {
+    std::printf("joint-speed pass: nothing to limit (worst step %.2fx the allowed speed)\n",
+                result.speed_limit.worst_ratio);
+  }
+}
+
+nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (const core::GaitSegment& s : result.segments) {
+    segments.push_back({{"mode", core::GaitModeName(s.mode)},
+                        {"first_frame", s.first_frame},
+                        {"last_frame", s.last_frame},
+                        {"mean_speed_m_s", s.mean_speed_m_s},
+                        {"mean_yaw_rate_rad_s", s.mean_yaw_rate_rad_s}});
+  }
+  nlohmann::json stages = nlohmann::json::array();
+  for (size_t s = 0; s < result.ga.stages.size(); ++s) {
+    stages.push_back({{"name", result.ga.stages[s]},
+                      {"mean_f_before", result.ga.mean_f_before[s]},
+                      {"mean_f_after", result.ga.mean_f_after[s]}});
+  }
+  return {{"segments", std::move(segments)},
+          {"output_frames", result.trajectory.num_frames()},
+          {"mean_error_m", result.mean_error_m},
+          {"max_error_m", result.max_error_m},
+          {"ik_mean_error_m", result.ik_mean_error_m},
+          {"ik_max_error_m", result.ik_max_error_m},
+          {"ga",
+           {{"enabled", result.ga.enabled},
+            {"seed", result.ga.seed},
+            {"stages", std::move(stages)},
+            {"frames_searched", result.ga.frames_searched},
+            {"mean_rounds", result.ga.mean_rounds},
+            {"evaluations", result.ga.evaluations}}},
+          {"speed_limit",
+           {{"frames_limited", result.speed_limit.frames_limited},
+            {"values_limited", result.speed_limit.values_limited},
+            {"worst_ratio", result.speed_limit.worst_ratio},
+            {"joints", result.speed_limit.joints}}},
+          {"notes", result.notes}};
+}
+
+std::string RetargetSummary(const core::RetargetResult& result) {
+  char text[160];
+  const int length =
+      std::snprintf(text, sizeof(text), "err %.1f/%.1f cm, %zu seg", 100 * result.mean_error_m,
+                    100 * result.max_error_m, result.segments.size());
+  std::string line(text, static_cast<size_t>(length));
+  if (result.ga.enabled && !result.ga.stages.empty()) {
+    std::snprintf(text, sizeof(text), ", GA f %.4f->%.4f", result.ga.mean_f_before.front(),
+                  FinalF(result.ga.mean_f_after));
+    line += text;
+  }
+  if (result.speed_limit.frames_limited > 0) {
+    line += ", speed-limited " + std::to_string(result.speed_limit.frames_limited) + " fr";
+  }
+  return line;
+}
+
+}  // namespace rehearse::apps
