@@ -2,19 +2,24 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/common/atomic_file.h"
+#include "core/motion/retarget.h"
 #include "core/safety/batch.h"
 #include "core/safety/safety_config.h"
 #include "sim/checks.h"
@@ -35,7 +40,48 @@ struct ValidateArgs {
   bool print_config = false;
   bool list_checks = false;
   bool no_progress = false;
+  // Human motion inputs (.npy, .bvh): retargeted first, with the options of `rehearse retarget`.
+  std::string retarget_config;
+  std::string joint_map;
+  double fps = 0.0;
+  double npy_fps = 20.0;
+  int sample = 0;
+  double bvh_scale = 0.0;
+  bool no_ga = false;
+  std::optional<uint64_t> seed;
 };
+
+bool IsHumanMotion(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".npy" || ext == ".bvh";
+}
+
+// Retargets a human motion file for the batch; other files are left to the trajectory readers.
+core::MotionConverter HumanMotionConverter(const ValidateArgs& args, const core::RobotModel& model,
+                                           std::shared_ptr<const core::RetargetConfig> config) {
+  return [&args, &model, config](const std::string& path) -> std::optional<core::ConvertedMotion> {
+    if (!IsHumanMotion(path)) return std::nullopt;
+    const core::HumanMotion motion =
+        core::ReadHumanMotion(path, args.npy_fps, args.sample, args.bvh_scale);
+    const core::JointMap map = args.joint_map.empty() ? core::DetectJointMap(motion.skeleton)
+                                                      : core::LoadJointMap(args.joint_map);
+    core::RetargetOptions options;
+    options.fps = args.fps;
+    core::RetargetResult result = core::Retarget(motion, model, *config, map, options);
+    nlohmann::json figures = RetargetFiguresJson(result);
+    figures["joint_map"] = map.name;
+    figures["input_frames"] = motion.num_frames();
+    figures["input_fps"] = motion.fps;
+    core::ConvertedMotion converted;
+    converted.summary = "retargeted: " + RetargetSummary(result);
+    converted.report_key = "retarget";
+    converted.report_json = figures.dump();
+    converted.trajectory = std::move(result.trajectory);
+    return converted;
+  };
+}
 
 std::string DefaultExamplesDir() { return std::string(REHEARSE_ASSET_DIR) + "/motions/examples"; }
 
@@ -101,10 +147,25 @@ int RunValidate(const ValidateArgs& args) {
 
   const std::vector<std::string> inputs =
       args.inputs.empty() ? std::vector<std::string>{DefaultExamplesDir()} : args.inputs;
-  const std::vector<std::string> files = core::CollectMotionFiles(inputs);
+  const std::vector<std::string> files =
+      core::CollectMotionFiles(inputs, {".csv", ".json", ".npy", ".bvh"});
   if (files.empty()) {
-    std::cerr << "rehearse validate: no .csv or .json motion files in the given paths\n";
+    std::cerr << "rehearse validate: no .csv, .json, .npy or .bvh motion files in the given "
+                 "paths\n";
     return 2;
+  }
+  // The retargeting config is read once, and only when some input is human motion.
+  core::MotionConverter converter;
+  if (std::any_of(files.begin(), files.end(), IsHumanMotion)) {
+    const std::string config_path =
+        args.retarget_config.empty()
+            ? (std::filesystem::path(args.robot).parent_path() / "retarget.yaml").string()
+            : args.retarget_config;
+    auto retarget =
+        std::make_shared<core::RetargetConfig>(core::LoadRetargetConfig(config_path, model));
+    if (args.no_ga) retarget->ga.enabled = false;
+    if (args.seed) retarget->seed = *args.seed;
+    converter = HumanMotionConverter(args, model, retarget);
   }
   const int jobs = args.jobs > 0
                        ? args.jobs
@@ -132,13 +193,15 @@ int RunValidate(const ValidateArgs& args) {
     };
     DrawProgress(0, static_cast<int>(files.size()), "");
   }
-  const core::BatchReport report = core::RunBatch(files, model, gate, bind, jobs, progress);
+  const core::BatchReport report =
+      core::RunBatch(files, model, gate, bind, jobs, progress, converter);
 
   std::printf("\n%-40s %-7s %8s  %s\n", "motion", "verdict", "gate s", "first violation");
   for (const core::MotionReport& m : report.motions) {
     std::printf("%-40s %-7s %8.3f  %s\n", Shorten(m.path, 40).c_str(),
                 std::string(core::StatusName(m.status)).c_str(), m.verdict.seconds,
                 FirstProblem(m).c_str());
+    if (!m.conversion_summary.empty()) std::printf("    %s\n", m.conversion_summary.c_str());
   }
   std::printf("\n%d passed, %d failed, %d could not be checked (%.2f s)\n",
               report.count(core::MotionReport::Status::kPass),
@@ -161,8 +224,8 @@ void AddValidateCommand(CLI::App& app) {
       "self-collision, physics replay). Exit code 0: all pass; 1: some motion failed a check; "
       "2: bad input or usage.");
   command->add_option("FILES_OR_DIRS", args->inputs,
-                      "Motion files (.csv, .json) or folders of them (default: the bundled "
-                      "examples in assets/motions/examples)");
+                      "Motion files (.csv, .json; human motion .npy, .bvh is retargeted first) or "
+                      "folders of them (default: the bundled examples in assets/motions/examples)");
   command->add_option("--robot", args->robot, "Robot URDF")->default_str(args->robot);
   args->robot_flags.Add(command);
   command->add_option("--jobs,-j", args->jobs, "Motions checked in parallel (default: all cores)")
@@ -181,6 +244,33 @@ void AddValidateCommand(CLI::App& app) {
                     "Print the safety parameters in effect as YAML and exit");
   command->add_flag("--list-checks", args->list_checks, "Print the check names and exit");
   command->add_flag("--no-progress", args->no_progress, "Never draw the progress bar");
+  // Human motion inputs.
+  command->add_option("--retarget-config", args->retarget_config,
+                      "For .npy/.bvh inputs: retargeting YAML (default: retarget.yaml beside the "
+                      "URDF)");
+  command->add_option("--joint-map", args->joint_map,
+                      "For .npy/.bvh inputs: YAML map from key points to skeleton joints "
+                      "(default: the built-in map that fits)");
+  command
+      ->add_option("--fps", args->fps,
+                   "For .npy/.bvh inputs: output frame rate (default: "
+                   "the input's)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--npy-fps", args->npy_fps, "Frame rate of .npy inputs")
+      ->default_val(20.0)
+      ->check(CLI::PositiveNumber);
+  command->add_option("--sample", args->sample, "Sample of (B, 22, 3, T) .npy batches")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--bvh-scale", args->bvh_scale,
+                   "Metres per BVH unit (default: detected from the skeleton's height)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--no-ga", args->no_ga,
+                    "For .npy/.bvh inputs: skip the genetic local search after the IK");
+  command->add_option("--seed", args->seed,
+                      "For .npy/.bvh inputs: seed of the genetic local search (default: the "
+                      "retargeting YAML's)");
   command->callback([args] {
     SetSelected([args] { return ReportErrors([args] { return RunValidate(*args); }); });
   });

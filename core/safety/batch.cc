@@ -21,21 +21,29 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-bool IsMotionExtension(const fs::path& path) {
+bool HasExtension(const fs::path& path, const std::vector<std::string>& extensions) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".csv" || ext == ".json";
+  return std::find(extensions.begin(), extensions.end(), ext) != extensions.end();
 }
 
 MotionReport CheckOne(const std::string& path, const RobotModel& model, const Gate& gate,
-                      const BindOptions& bind_options) {
+                      const BindOptions& bind_options, const MotionConverter& converter) {
   MotionReport report;
   report.path = path;
   const auto start = std::chrono::steady_clock::now();
   BoundTrajectory bound;
   try {
-    const JointTrajectory trajectory = ReadTrajectory(path);
+    std::optional<ConvertedMotion> converted;
+    if (converter) converted = converter(path);
+    if (converted) {
+      report.conversion_summary = converted->summary;
+      report.conversion_key = converted->report_key;
+      report.conversion_json = converted->report_json;
+    }
+    const JointTrajectory trajectory =
+        converted ? std::move(converted->trajectory) : ReadTrajectory(path);
     bound = BindTrajectory(trajectory, model, bind_options);
   } catch (const std::exception& e) {
     report.status = MotionReport::Status::kError;
@@ -99,7 +107,8 @@ int BatchReport::exit_code() const {
   return 0;
 }
 
-std::vector<std::string> CollectMotionFiles(const std::vector<std::string>& files_or_dirs) {
+std::vector<std::string> CollectMotionFiles(const std::vector<std::string>& files_or_dirs,
+                                            const std::vector<std::string>& extensions) {
   std::vector<std::string> files;
   for (const std::string& item : files_or_dirs) {
     std::error_code ec;
@@ -110,7 +119,7 @@ std::vector<std::string> CollectMotionFiles(const std::vector<std::string>& file
     std::vector<std::string> found;
     for (auto it = fs::recursive_directory_iterator(item, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-      if (it->is_regular_file(ec) && IsMotionExtension(it->path())) {
+      if (it->is_regular_file(ec) && HasExtension(it->path(), extensions)) {
         found.push_back(it->path().string());
       }
     }
@@ -122,7 +131,7 @@ std::vector<std::string> CollectMotionFiles(const std::vector<std::string>& file
 
 BatchReport RunBatch(const std::vector<std::string>& files, const RobotModel& model,
                      const Gate& gate, const BindOptions& bind_options, int jobs,
-                     const BatchProgress& progress) {
+                     const BatchProgress& progress, const MotionConverter& converter) {
   const auto start = std::chrono::steady_clock::now();
   BatchReport batch;
   batch.robot_name = model.name();
@@ -138,7 +147,7 @@ BatchReport RunBatch(const std::vector<std::string>& files, const RobotModel& mo
   int done = 0;
   auto worker = [&] {
     for (size_t i = next++; i < files.size(); i = next++) {
-      batch.motions[i] = CheckOne(files[i], model, gate, bind_options);
+      batch.motions[i] = CheckOne(files[i], model, gate, bind_options, converter);
       std::lock_guard<std::mutex> lock(progress_mutex);
       ++done;
       if (progress) progress(done, static_cast<int>(files.size()), batch.motions[i]);
@@ -160,6 +169,9 @@ std::string BatchReportToJson(const BatchReport& report) {
   for (const std::string& name : report.check_names) per_check[name] = {0, 0};
   for (const MotionReport& m : report.motions) {
     nlohmann::json entry = {{"path", m.path}, {"verdict", StatusName(m.status)}};
+    if (!m.conversion_key.empty()) {
+      entry[m.conversion_key] = nlohmann::json::parse(m.conversion_json, nullptr, false);
+    }
     if (m.status == MotionReport::Status::kError) {
       entry["error"] = m.error;
       motions.push_back(std::move(entry));

@@ -172,7 +172,7 @@ TEST_F(CliTest, RetargetWritesATrajectoryTheGateReads) {
   const std::string report = (dir_ / "retarget.json").string();
   const CliRun run = Rehearse("retarget " + npy + " -o " + out + " --fps 30 --report " + report);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("key-point error after IK: mean"));
+  EXPECT_THAT(run.output, HasSubstr("key-point error: mean"));
   EXPECT_THAT(run.output, HasSubstr("walking"));
   std::ifstream in(report);
   const nlohmann::json json = nlohmann::json::parse(in);
@@ -180,6 +180,90 @@ TEST_F(CliTest, RetargetWritesATrajectoryTheGateReads) {
   EXPECT_EQ(json["joint_map"], "humanml3d");
   const CliRun gate = Rehearse("validate --no-progress --checks joint_position " + out);
   EXPECT_EQ(gate.exit_code, 0) << gate.output;
+}
+
+TEST_F(CliTest, RetargetGeneticSearchIsSeededAndCanBeTurnedOff) {
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!fs::exists(npy)) GTEST_SKIP() << "third-party data absent: " << npy;
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = (dir_ / "a.csv").string();
+  const std::string b = (dir_ / "b.csv").string();
+  const std::string off = (dir_ / "off.csv").string();
+  const std::string report = (dir_ / "off.json").string();
+  const CliRun run_a = Rehearse("retarget " + npy + " -o " + a + " --seed 5");
+  ASSERT_EQ(run_a.exit_code, 0) << run_a.output;
+  EXPECT_THAT(run_a.output, HasSubstr("genetic search (seed 5)"));
+  EXPECT_THAT(run_a.output, HasSubstr("GA_body"));
+  EXPECT_THAT(run_a.output, HasSubstr("GA_wrist"));
+  EXPECT_THAT(run_a.output, HasSubstr("IK alone: mean"));
+  ASSERT_EQ(Rehearse("retarget " + npy + " -o " + b + " --seed 5").exit_code, 0);
+  EXPECT_EQ(read(a), read(b));
+  const CliRun run_off = Rehearse("retarget " + npy + " -o " + off + " --no-ga --report " + report);
+  ASSERT_EQ(run_off.exit_code, 0) << run_off.output;
+  EXPECT_THAT(run_off.output, HasSubstr("genetic search: off"));
+  EXPECT_NE(read(a), read(off));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["ga"]["enabled"], false);
+  EXPECT_TRUE(json.contains("speed_limit"));
+  // The speed pass keeps the output within the URDF velocity limits: the gate agrees.
+  const CliRun gate =
+      Rehearse("validate --no-progress --checks joint_position,joint_velocity " + a);
+  EXPECT_EQ(gate.exit_code, 0) << gate.output;
+  EXPECT_EQ(Rehearse("retarget " + npy + " -o " + off + " --speed-limit 2").exit_code, 2);
+}
+
+TEST_F(CliTest, ValidateRetargetsHumanMotionAndABadFileDoesNotStopTheBatch) {
+  const fs::path batch = dir_ / "batch";
+  std::ofstream(batch / "broken.npy") << "not a numpy file";
+  std::ofstream(batch / "broken.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n}\n";
+  fs::copy_file(Examples() + "/wave.csv", batch / "wave.csv");
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  const bool have_npy = fs::exists(npy);
+  if (have_npy) fs::copy_file(npy, batch / "walk.npy");
+  const std::string report = (dir_ / "report.json").string();
+  const CliRun run = Rehearse("validate --no-progress --checks joint_position,joint_velocity " +
+                              batch.string() + " --report " + report);
+  EXPECT_EQ(run.exit_code, 2) << run.output;  // the broken files
+  EXPECT_THAT(run.output, HasSubstr("broken.npy: not a NumPy .npy file"));
+  EXPECT_THAT(run.output, HasSubstr("broken.bvh"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["motions"].size(), have_npy ? 4u : 3u);
+  bool saw_wave = false;
+  for (const nlohmann::json& motion : json["motions"]) {
+    const std::string path = motion["path"];
+    if (path.find("wave.csv") != std::string::npos) {
+      saw_wave = true;
+      EXPECT_EQ(motion["verdict"], "pass");
+      EXPECT_FALSE(motion.contains("retarget"));
+    }
+    if (path.find("walk.npy") != std::string::npos) {
+      EXPECT_EQ(motion["verdict"], "pass") << motion.dump(2);
+      ASSERT_TRUE(motion.contains("retarget"));
+      EXPECT_LT(motion["retarget"]["mean_error_m"].get<double>(), 0.05);
+      EXPECT_GE(motion["retarget"]["segments"].size(), 2u);
+      EXPECT_EQ(motion["retarget"]["ga"]["enabled"], true);
+      EXPECT_EQ(motion["retarget"]["ga"]["stages"].size(), 3u);
+      EXPECT_EQ(motion["frames"], 170);
+    }
+    if (path.find("broken") != std::string::npos) {
+      EXPECT_EQ(motion["verdict"], "error");
+    }
+  }
+  EXPECT_TRUE(saw_wave);
+  if (have_npy) {
+    EXPECT_THAT(run.output, HasSubstr("retargeted: err "));
+    // --no-ga reaches the retargeting of validate too.
+    const CliRun no_ga = Rehearse("validate --no-progress --checks joint_position --no-ga " +
+                                  (batch / "walk.npy").string() + " --report " + report);
+    EXPECT_EQ(no_ga.exit_code, 0) << no_ga.output;
+    std::ifstream again(report);
+    EXPECT_EQ(nlohmann::json::parse(again)["motions"][0]["retarget"]["ga"]["enabled"], false);
+  }
 }
 
 }  // namespace
