@@ -197,8 +197,12 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
          (p_human.colwise() - p_human_root))
             .colwise() +
         p_human_root;
-    const Eigen::Matrix3Xd adapted =
-        AdaptShape(turned, config, lengths, X_world_root * p_root_marker);
+    Eigen::Matrix3Xd adapted = AdaptShape(turned, config, lengths, X_world_root * p_root_marker);
+    if (!config.keep_out_boxes.empty()) {
+      // The boxes where the previous frame left the body.
+      ForwardKinematics(model, X_world_root, q, &X_world_link);
+      KeepOutOfBoxes(config, X_world_link, &adapted);
+    }
     std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
     for (size_t k = 0; k < config.key_points.size(); ++k) {
       if (config.key_points[k].weight <= 0.0) continue;

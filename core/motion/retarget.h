@@ -24,9 +24,11 @@ struct RetargetOptions {
   double fps = 0.0;
   /// Height of the robot's root (pelvis) when standing (m): the base height of the output.
   double standing_root_height_m = 0.93;
-  /// After the first frame, the IK moves no joint faster than this fraction of its URDF
-  /// velocity limit from the frame before (a basin change is spread over frames instead of
-  /// jumping); 0 leaves the IK unbounded.
+  /// When > 0, after the first frame the IK moves no joint faster than this fraction of its
+  /// URDF velocity limit from the frame before. Off by default: on the CMU and HumanML3D test
+  /// clips a bounded IK that has to leave a poor basin stays in it for seconds (mean error 1 →
+  /// 3 cm, 4 → 8.5 cm), while the unbounded IK with the speed pass below keeps the accuracy and
+  /// the speed limits both.
   double ik_speed_fraction = 0.0;
   /// Zero-phase smoothing of the joint tracks after the speed pass (SmoothTrajectory), over a
   /// window of this length (s); it removes frame-to-frame jitter (mocap noise, the genetic

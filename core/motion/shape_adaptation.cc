@@ -141,6 +141,60 @@ GaOptions LoadGaOptions(const std::string& file, const YAML::Node& node, const R
   return ga;
 }
 
+Eigen::Vector3d Vector3(const std::string& file, const YAML::Node& node, const std::string& key,
+                        double min) {
+  if (!node.IsSequence() || node.size() != 3)
+    FailAt(file, node, "key '" + key + "': expected [x, y, z]");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = Number(file, node[static_cast<size_t>(i)], key, min, false);
+  }
+  return v;
+}
+
+void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotModel& model,
+                 RetargetConfig* config) {
+  if (!node.IsMap()) FailAt(file, node, "key 'keep_out': expected {boxes, segments}");
+  RequireKeys(file, node, {"boxes", "segments"}, "keep_out");
+  const YAML::Node boxes = node["boxes"];
+  if (!boxes || !boxes.IsSequence()) FailAt(file, node, "keep_out: key 'boxes': expected a list");
+  for (const YAML::Node& entry : boxes) {
+    if (!entry.IsMap())
+      FailAt(file, entry, "keep_out.boxes: expected {link, center, half_extents, clearance_m}");
+    RequireKeys(file, entry, {"link", "center", "half_extents", "clearance_m"}, "keep_out box");
+    KeepOutBox box;
+    const std::string link = Scalar(file, entry, "link");
+    box.link = model.FindLink(link);
+    if (box.link < 0) {
+      FailAt(file, entry, "keep_out box: robot '" + model.name() + "' has no link '" + link + "'");
+    }
+    if (entry["center"]) box.center_link = Vector3(file, entry["center"], "center", -1e9);
+    if (!entry["half_extents"]) FailAt(file, entry, "keep_out box: key 'half_extents' missing");
+    box.half_extents = Vector3(file, entry["half_extents"], "half_extents", 0.0);
+    if (entry["clearance_m"]) {
+      box.half_extents.array() += Number(file, entry["clearance_m"], "clearance_m", 0.0, false);
+    }
+    config->keep_out_boxes.push_back(box);
+  }
+  const YAML::Node segments = node["segments"];
+  if (!segments || !segments.IsSequence()) {
+    FailAt(file, node, "keep_out: key 'segments': expected a list of [key_point, key_point]");
+  }
+  for (const YAML::Node& entry : segments) {
+    if (!entry.IsSequence() || entry.size() != 2) {
+      FailAt(file, entry, "keep_out.segments: expected [key_point, key_point]");
+    }
+    const int a = config->Find(entry[0].Scalar());
+    const int b = config->Find(entry[1].Scalar());
+    if (a < 0 || b < 0) {
+      FailAt(
+          file, entry,
+          "keep_out.segments: '" + (a < 0 ? entry[0] : entry[1]).Scalar() + "' is not a key point");
+    }
+    config->keep_out_segments.emplace_back(a, b);
+  }
+}
+
 }  // namespace
 
 int RetargetConfig::Find(const std::string& name) const {
@@ -153,7 +207,7 @@ int RetargetConfig::Find(const std::string& name) const {
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
   const YAML::Node root = LoadYaml(path, "retarget config");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
-  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed"}, "top level");
+  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed", "keep_out"}, "top level");
   RetargetConfig config;
   config.source = path;
   const YAML::Node points = root["key_points"];
@@ -216,6 +270,7 @@ RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& mod
   } else {
     config.ga.stages = DefaultGaStages();
   }
+  if (root["keep_out"]) LoadKeepOut(path, root["keep_out"], model, &config);
   if (root["seed"]) {
     unsigned long long seed = 0;
     if (!root["seed"].IsScalar() ||
@@ -339,6 +394,40 @@ std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetC
                           .norm());
   }
   return lengths;
+}
+
+void KeepOutOfBoxes(const RetargetConfig& config,
+                    const std::vector<Eigen::Isometry3d>& X_world_link,
+                    Eigen::Matrix3Xd* key_points) {
+  for (const KeepOutBox& box : config.keep_out_boxes) {
+    const Eigen::Isometry3d& X = X_world_link[static_cast<size_t>(box.link)];
+    const Eigen::Vector3d center = X * box.center_link;
+    // World displacement that takes p out of the box sideways, or zero when p is outside.
+    auto push = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+      const Eigen::Vector3d u = X.linear().transpose() * (p - center);
+      if ((u.array().abs() >= box.half_extents.array()).any()) return Eigen::Vector3d::Zero();
+      const double dx = box.half_extents.x() - std::abs(u.x());
+      const double dy = box.half_extents.y() - std::abs(u.y());
+      Eigen::Vector3d d_local = Eigen::Vector3d::Zero();
+      if (dx < dy) {
+        d_local.x() = (u.x() >= 0.0 ? 1.0 : -1.0) * (dx + 1e-6);
+      } else {
+        d_local.y() = (u.y() >= 0.0 ? 1.0 : -1.0) * (dy + 1e-6);
+      }
+      return X.linear() * d_local;
+    };
+    for (const auto& [a, b] : config.keep_out_segments) {
+      auto p_a = key_points->col(a);
+      auto p_b = key_points->col(b);
+      const Eigen::Vector3d d = push(p_a);
+      p_a += d;
+      p_b += d;
+      for (const double t : {0.25, 0.5, 0.75, 1.0}) {
+        const Eigen::Vector3d along = push(p_a + t * (p_b - p_a));
+        p_b += along / t;
+      }
+    }
+  }
 }
 
 Eigen::Matrix3Xd AdaptShape(const Eigen::Matrix3Xd& human_key_points, const RetargetConfig& config,

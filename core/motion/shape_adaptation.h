@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,6 +25,16 @@ struct KeyPoint {
   double weight = 1.0;
 };
 
+/// A box on the robot that the arms' targets are kept out of (`keep_out.boxes`).
+struct KeepOutBox {
+  /// Index into RobotModel::links(): the box moves with this link.
+  int link = -1;
+  /// Centre in the link frame and half extents along the link axes (m), already grown by the
+  /// clearance.
+  Eigen::Vector3d center_link = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
 /// The retargeting description of a robot (`retarget.yaml` beside its URDF).
 struct RetargetConfig {
   /// Parents come before their children; key_points[0] is the root.
@@ -32,6 +43,12 @@ struct RetargetConfig {
   std::vector<std::string> ik_joints;
   /// The genetic local search after the IK (`ga:`; absent keys keep the GaOptions defaults).
   GaOptions ga;
+  /// Keep-out boxes and the key-point segments (parent, child; e.g. elbow → wrist) kept out of
+  /// them: a target point or segment inside a box is moved out sideways (along the box's x or y,
+  /// whichever is shorter) before the IK, so a hand brought to the hip does not put the
+  /// forearm through the pelvis.
+  std::vector<KeepOutBox> keep_out_boxes;
+  std::vector<std::pair<int, int>> keep_out_segments;
   /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
   /// give the same output.
   uint64_t seed = 1;
@@ -75,6 +92,13 @@ std::vector<Eigen::Matrix3Xd> HumanKeyPoints(const HumanMotion& motion, const Jo
 /// The robot's segment length to each key point from its parent (m), measured at the default
 /// pose with the model's FK; 0 for the root.
 std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetConfig& config);
+
+/// Moves the key points of config.keep_out_segments out of config.keep_out_boxes, the boxes
+/// placed by the link poses X_world_link (FK of the robot): a segment's first point inside a
+/// box moves both points; a point along it inside a box moves the second point.
+void KeepOutOfBoxes(const RetargetConfig& config,
+                    const std::vector<Eigen::Isometry3d>& X_world_link,
+                    Eigen::Matrix3Xd* key_points);
 
 /// Shape adaptation (the paper's Eq. 2–3): walks the key points parents first and sets
 /// p_r[i] = p_r[parent] + (p_h[i] − p_h[parent]) / ‖p_h[i] − p_h[parent]‖ · L[i], starting from

@@ -1,6 +1,10 @@
 // Frames per second of the per-frame upper-body IK (core::UpperBodyIk::Solve) on a smooth 10-s,
 // 30-fps conversational gesture whose marker targets come from humanoid58's own kinematics,
-// each frame warm-started from the previous one. Target: at least 1,000 frames/s per core.
+// each frame warm-started from the previous one (the GA-off path; target: at least 1,000
+// frames/s per core), and of the IK followed by the genetic local search
+// (core::GeneticLocalSearch, retarget.yaml defaults), on those reachable targets (the search
+// stops at once when the IK meets the thresholds) and on targets moved off by a few centimetres
+// (every frame runs the full search: its worst-case cost).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/motion/genetic_search.h"
 #include "core/motion/upper_body_ik.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/urdf_loader.h"
@@ -104,11 +109,54 @@ void RetargetClip(benchmark::State& state, bool with_orientations) {
   state.counters["iterations_per_frame"] = iterations / static_cast<double>(frames);
 }
 
+// IK then genetic search per frame; `offset_m` moves the wrist and elbow targets off the robot's
+// reach so the search has work to do.
+void RetargetClipWithGa(benchmark::State& state, double offset_m) {
+  const core::UpperBodyIk ik(Humanoid(), core::IkOptions{});
+  const core::GeneticLocalSearch ga(Humanoid(), core::GaOptions{});
+  std::vector<Frame> clip = TenSecondClip();
+  for (Frame& frame : clip) {
+    for (size_t m = 5; m < frame.markers.size(); ++m) {
+      frame.markers[m].p_world += Eigen::Vector3d(0.0, offset_m, -offset_m);
+    }
+  }
+  double f_before = 0.0;
+  double f_after = 0.0;
+  double evaluations = 0.0;
+  for (auto _ : state) {
+    Eigen::VectorXd q = Humanoid().default_positions();
+    for (size_t i = 0; i < clip.size(); ++i) {
+      const core::IkResult solved =
+          ik.Solve(Eigen::Isometry3d::Identity(), clip[i].markers, {}, q, q);
+      const Eigen::VectorXd q_previous = q;
+      const core::GaFrameResult refined =
+          ga.Refine(Eigen::Isometry3d::Identity(), clip[i].markers, {}, solved.q,
+                    i > 0 ? &q_previous : nullptr, 1.0 / 30.0, i + 1);
+      q = refined.q;
+      f_before += refined.f_before.front();
+      f_after += refined.f_after.back();
+      evaluations += refined.evaluations;
+    }
+    benchmark::DoNotOptimize(q.data());
+  }
+  const auto frames = static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(clip.size());
+  state.SetItemsProcessed(frames);
+  state.counters["f_ik"] = f_before / static_cast<double>(frames);
+  state.counters["f_ga"] = f_after / static_cast<double>(frames);
+  state.counters["evaluations_per_frame"] = evaluations / static_cast<double>(frames);
+}
+
 void BM_RetargetMarkers(benchmark::State& state) { RetargetClip(state, false); }
+void BM_RetargetMarkersWithGaReachable(benchmark::State& state) { RetargetClipWithGa(state, 0.0); }
+void BM_RetargetMarkersWithGaOffTargets(benchmark::State& state) {
+  RetargetClipWithGa(state, 0.03);
+}
 void BM_RetargetMarkersAndOrientations(benchmark::State& state) { RetargetClip(state, true); }
 
 }  // namespace
 
 BENCHMARK(BM_RetargetMarkers)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RetargetMarkersAndOrientations)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RetargetMarkersWithGaReachable)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RetargetMarkersWithGaOffTargets)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

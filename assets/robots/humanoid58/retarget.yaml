@@ -27,6 +27,21 @@ ik_joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
             right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint,
             right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
             right_wrist_pitch_joint]
+# keep_out: boxes on the robot (link frame: centre, half extents, grown by clearance_m) that
+#   the listed key-point segments are kept out of. A target point inside a box, or an elbow ->
+#   wrist segment crossing it, is moved out sideways (along the box's x or y, the shorter way)
+#   before the IK, so hands brought to the hips do not push the forearms into the pelvis (the
+#   robot's pelvis is wider than a human's at the same shoulder width). Boxes are those of the
+#   URDF collision geometry (pelvis, chest, thighs); clearance_m covers the forearm radius
+#   (0.04 m) plus a margin; the thighs' is smaller so that arms hanging at the default pose
+#   stay clear of it.
+keep_out:
+  boxes:
+    - {link: pelvis,          center: [0, 0, 0],   half_extents: [0.11, 0.13, 0.08], clearance_m: 0.05}
+    - {link: waist_roll_link, center: [0, 0, 0.2], half_extents: [0.10, 0.13, 0.17], clearance_m: 0.03}
+    - {link: left_hip_pitch_link,  center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
+    - {link: right_hip_pitch_link, center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
+  segments: [[left_elbow, left_wrist], [right_elbow, right_wrist]]
 # ga: the genetic local search after the IK (the paper's Algorithm 1). Each stage is a
 #   real-coded GA over its joints (elitist, so it never makes the fitness worse), minimising
 #   f = 1 - 1/(N+M) [sum_j exp(-|p_j - p^_j|) + sum_m exp(-orientation_m_per_rad * angle_m)]

@@ -108,6 +108,47 @@ TEST(RetargetConfigTest, RefusesMalformedGeneticSearchSettings) {
   EXPECT_EQ(config.seed, 42u);
 }
 
+TEST(KeepOutTest, AForearmThroughThePelvisIsMovedOutSideways) {
+  const RetargetConfig& config = Config();
+  ASSERT_FALSE(config.keep_out_boxes.empty());
+  ASSERT_EQ(config.keep_out_segments.size(), 2u);
+  const auto X =
+      ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), Humanoid().default_positions());
+  Eigen::Matrix3Xd points = RobotKeyPoints(Humanoid().default_positions());
+  const int elbow = config.Find("left_elbow");
+  const int wrist = config.Find("left_wrist");
+  const int right_wrist = config.Find("right_wrist");
+  // The left hand brought across the front of the pelvis: its wrist inside the pelvis box.
+  points.col(elbow) = Eigen::Vector3d(0.05, 0.2, 0.05);
+  points.col(wrist) = Eigen::Vector3d(0.05, 0.05, -0.02);
+  const Eigen::Matrix3Xd before = points;
+  KeepOutOfBoxes(config, X, &points);
+  // Pelvis box (0.11, 0.13, 0.08) grown by 0.05: no point along the forearm is left in it.
+  EXPECT_NE(points.col(wrist), before.col(wrist));
+  for (const double t : {0.25, 0.5, 0.75, 1.0}) {
+    const Eigen::Vector3d p = points.col(elbow) + t * (points.col(wrist) - points.col(elbow));
+    EXPECT_TRUE(std::abs(p.x()) >= 0.16 - 1e-9 || std::abs(p.y()) >= 0.18 - 1e-9 ||
+                std::abs(p.z()) >= 0.13 - 1e-9)
+        << "t " << t << ": " << p.transpose();
+  }
+  EXPECT_EQ(points.col(elbow), before.col(elbow));
+  // Arms hanging at the default pose are clear of every box and stay where they were.
+  EXPECT_EQ(points.col(right_wrist), before.col(right_wrist));
+}
+
+TEST(KeepOutTest, RefusesMalformedBoxes) {
+  const std::string head =
+      "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\nik_joints: []\n";
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes:\n    - {link: tail, half_extents: [1, 1, "
+                                 "1]}\n  segments: []\n"),
+              HasSubstr(":6: keep_out box: robot 'humanoid58' has no link 'tail'"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes: []\n  segments: [[pelvis, hand]]\n"),
+              HasSubstr("keep_out.segments: 'hand' is not a key point"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes:\n    - {link: pelvis, half_extents: [1, "
+                                 "1]}\n  segments: []\n"),
+              HasSubstr("key 'half_extents': expected [x, y, z]"));
+}
+
 TEST(ShapeAdaptationTest, RobotLengthsAndHumanDirections) {
   const std::vector<double> lengths = RobotSegmentLengths(Humanoid(), Config());
   EXPECT_EQ(lengths[0], 0.0);
