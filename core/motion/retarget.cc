@@ -167,6 +167,22 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   std::vector<Eigen::Isometry3d> X_world_link;
   std::vector<std::vector<MarkerTarget>> frame_targets(static_cast<size_t>(frames));
   const double dt = 1.0 / motion.fps;
+  std::vector<OrientationTarget> orientations;
+  // The skeleton joint whose rotation drives each orientation key.
+  std::vector<int> orientation_joint;
+  if (motion.orientations) {
+    for (const OrientationKey& key : config.orientation_keys) {
+      orientation_joint.push_back(
+          MappedJoint(motion, map, config.key_points[static_cast<size_t>(key.key_point)].name));
+    }
+    if (!config.orientation_keys.empty()) {
+      std::string links;
+      for (const OrientationKey& key : config.orientation_keys) {
+        links += (links.empty() ? "" : ", ") + model.link(key.link).name;
+      }
+      result.notes.push_back("orientation targets from the input's joint rotations: " + links);
+    }
+  }
   const Eigen::VectorXd max_step =
       std::max(options.ik_speed_fraction, 1e-6) * dt * model.velocity_limits();
   double ik_sum = 0.0;
@@ -209,18 +225,35 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       targets.push_back({config.key_points[k].robot_marker,
                          adapted.col(static_cast<Eigen::Index>(k)), config.key_points[k].weight});
     }
+    // Head (and other configured) orientations from the input's joint rotations: the reader
+    // gives M · R_bvh; M · R_bvh · Mᵀ is the rotation from the rest pose in the robot frame.
+    orientations.clear();
+    if (motion.orientations) {
+      const std::vector<Eigen::Quaterniond>& R_joint =
+          (*motion.orientations)[static_cast<size_t>(f)];
+      const Eigen::Matrix3d turn =
+          Eigen::AngleAxisd(heading_offset, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      for (size_t o = 0; o < config.orientation_keys.size(); ++o) {
+        const OrientationKey& key = config.orientation_keys[o];
+        const Eigen::Matrix3d R = turn * R_joint[static_cast<size_t>(orientation_joint[o])] *
+                                  YUpToRobotFrame().transpose() * key.R_rest_offset;
+        orientations.push_back({key.link, Eigen::Quaterniond(R), key.weight});
+      }
+    }
     // Warm-started from the previous frame, and after the first frame no joint moves faster
     // than ik_speed_fraction of its limit. When that lands far off (a local minimum the arm
     // twisted into), a solve from the default pose finds the right basin; the frame then moves
     // toward that solution at the allowed speed instead of jumping to it.
     const Eigen::VectorXd* bound = f > 0 && options.ik_speed_fraction > 0.0 ? &max_step : nullptr;
-    IkResult solved = ik.Solve(X_world_root, targets, {}, q, q, bound);
+    IkResult solved = ik.Solve(X_world_root, targets, orientations, q, q, bound);
     if (solved.max_error_m > kRestartError_m) {
-      const IkResult fresh = ik.Solve(X_world_root, targets, {}, model.default_positions(), q);
+      const IkResult fresh =
+          ik.Solve(X_world_root, targets, orientations, model.default_positions(), q);
       if (fresh.rms_error_m < solved.rms_error_m) {
         // Moving toward the better basin may cost error for a frame or two; it is taken
         // whenever that basin is better, so the arm does not stay in the worse one.
-        solved = bound != nullptr ? ik.Solve(X_world_root, targets, {}, fresh.q, q, bound) : fresh;
+        solved = bound != nullptr ? ik.Solve(X_world_root, targets, orientations, fresh.q, q, bound)
+                                  : fresh;
       }
     }
     marker_errors(X_world_root, solved.q, targets, &ik_sum, &result.ik_max_error_m);
@@ -231,7 +264,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       // frames before it drew.
       const uint64_t frame_seed =
           config.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(f + 1));
-      const GaFrameResult refined = ga->Refine(X_world_root, targets, {}, solved.q,
+      const GaFrameResult refined = ga->Refine(X_world_root, targets, orientations, solved.q,
                                                f > 0 ? &q_previous : nullptr, dt, frame_seed);
       for (size_t s = 0; s < refined.f_before.size(); ++s) {
         result.ga.mean_f_before[s] += refined.f_before[s] / frames;

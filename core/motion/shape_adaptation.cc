@@ -195,6 +195,35 @@ void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotMod
   }
 }
 
+void LoadOrientationKeys(const std::string& file, const YAML::Node& node, const RobotModel& model,
+                         RetargetConfig* config) {
+  if (!node.IsSequence()) {
+    FailAt(file, node, "key 'orientations': expected a list of {key_point, link, weight}");
+  }
+  for (const YAML::Node& entry : node) {
+    if (!entry.IsMap()) FailAt(file, entry, "orientations: expected {key_point, link, weight}");
+    RequireKeys(file, entry, {"key_point", "link", "weight", "rest_offset_rpy"}, "orientation");
+    OrientationKey key;
+    const std::string point = Scalar(file, entry, "key_point");
+    key.key_point = config->Find(point);
+    if (key.key_point < 0) FailAt(file, entry, "orientations: '" + point + "' is not a key point");
+    const std::string link = Scalar(file, entry, "link");
+    key.link = model.FindLink(link);
+    if (key.link < 0) {
+      FailAt(file, entry, "orientations: robot '" + model.name() + "' has no link '" + link + "'");
+    }
+    if (entry["weight"]) key.weight = Number(file, entry["weight"], "weight", 0.0, false);
+    if (entry["rest_offset_rpy"]) {
+      const Eigen::Vector3d rpy = Vector3(file, entry["rest_offset_rpy"], "rest_offset_rpy", -10.0);
+      key.R_rest_offset = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                              .toRotationMatrix();
+    }
+    config->orientation_keys.push_back(key);
+  }
+}
+
 }  // namespace
 
 int RetargetConfig::Find(const std::string& name) const {
@@ -207,7 +236,8 @@ int RetargetConfig::Find(const std::string& name) const {
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
   const YAML::Node root = LoadYaml(path, "retarget config");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
-  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed", "keep_out"}, "top level");
+  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed", "keep_out", "orientations"},
+              "top level");
   RetargetConfig config;
   config.source = path;
   const YAML::Node points = root["key_points"];
@@ -271,6 +301,7 @@ RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& mod
     config.ga.stages = DefaultGaStages();
   }
   if (root["keep_out"]) LoadKeepOut(path, root["keep_out"], model, &config);
+  if (root["orientations"]) LoadOrientationKeys(path, root["orientations"], model, &config);
   if (root["seed"]) {
     unsigned long long seed = 0;
     if (!root["seed"].IsScalar() ||

@@ -35,6 +35,22 @@ struct KeepOutBox {
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 };
 
+/// A robot link whose orientation follows a key point's joint rotation, where the input motion
+/// has rotations (BVH) (`orientations:` in retarget.yaml).
+struct OrientationKey {
+  /// Index into RetargetConfig::key_points: its skeleton joint (through the joint map) gives
+  /// the rotation.
+  int key_point = -1;
+  /// Index into RobotModel::links().
+  int link = -1;
+  /// IK residual weight per radian.
+  double weight = 0.3;
+  /// R_link = R_joint_rest_to_now · R_rest_offset: the link's orientation when the skeleton is
+  /// at its rest pose (all joint rotations zero), in the robot world frame with the robot at
+  /// q = 0 facing +x. Identity for the head (both upright, facing forward).
+  Eigen::Matrix3d R_rest_offset = Eigen::Matrix3d::Identity();
+};
+
 /// The retargeting description of a robot (`retarget.yaml` beside its URDF).
 struct RetargetConfig {
   /// Parents come before their children; key_points[0] is the root.
@@ -43,6 +59,8 @@ struct RetargetConfig {
   std::vector<std::string> ik_joints;
   /// The genetic local search after the IK (`ga:`; absent keys keep the GaOptions defaults).
   GaOptions ga;
+  /// Orientation targets taken from the input's joint rotations when it has them.
+  std::vector<OrientationKey> orientation_keys;
   /// Keep-out boxes and the key-point segments (parent, child; e.g. elbow → wrist) kept out of
   /// them: a target point or segment inside a box is moved out sideways (along the box's x or y,
   /// whichever is shorter) before the IK, so a hand brought to the hip does not put the

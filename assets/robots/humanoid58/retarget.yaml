@@ -27,6 +27,16 @@ ik_joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
             right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint,
             right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
             right_wrist_pitch_joint]
+# orientations: robot links whose orientation follows a key point's skeleton joint rotation
+#   when the input has rotations (BVH; HumanML3D positions have none). The target is
+#   R_link = R_joint(t) * R_rest_offset, where R_joint(t) is the joint's rotation from the
+#   skeleton's rest pose (all channels zero), in the robot frame, turned with the base, and
+#   rest_offset_rpy [roll, pitch, yaw] (rad) the link's orientation at the skeleton's rest pose
+#   with the robot at q = 0. The head needs none (upright, facing forward in both). weight is
+#   the IK residual weight per radian; the GA counts an orientation error as
+#   ga.orientation_m_per_rad metres per radian.
+orientations:
+  - {key_point: head, link: head_pitch_link, weight: 0.3, rest_offset_rpy: [0, 0, 0]}
 # keep_out: boxes on the robot (link frame: centre, half extents, grown by clearance_m) that
 #   the listed key-point segments are kept out of. A target point inside a box, or an elbow ->
 #   wrist segment crossing it, is moved out sideways (along the box's x or y, the shorter way)

@@ -205,6 +205,51 @@ TEST(RetargetTest, RealClipsStayWithinPositionAndVelocityLimits) {
   if (!any) GTEST_SKIP() << "third-party data absent under " << shared;
 }
 
+TEST(RetargetTest, HeadFollowsTheInputsHeadRotation) {
+  // The robot as a human whose head turns and nods; the head key point barely moves with head
+  // yaw, so only the rotation the input gives shows it.
+  const RobotModel& model = Humanoid();
+  HumanMotion motion = RobotAsHuman(30, 30.0);
+  const int head_joint = motion.skeleton.Find("head");
+  const int head_link = model.FindLink("head_pitch_link");
+  ASSERT_EQ(Config().orientation_keys.size(), 1u);
+  ASSERT_EQ(Config().orientation_keys[0].link, head_link);
+  Eigen::Isometry3d X_world_root = Eigen::Isometry3d::Identity();
+  X_world_root.translation() = Eigen::Vector3d(0.3, -0.2, 0.93);
+  std::vector<double> yaw_truth;
+  motion.orientations.emplace();
+  for (int f = 0; f < motion.num_frames(); ++f) {
+    Eigen::VectorXd q = model.default_positions();
+    const double yaw = 0.6 * std::sin(f / 10.0);
+    yaw_truth.push_back(yaw);
+    q[model.FindPosition("head_yaw_joint")] = yaw;
+    q[model.FindPosition("head_pitch_joint")] = 0.2;
+    const auto poses = ForwardKinematics(model, X_world_root, q);
+    // Rest pose upright and facing forward; the readers give M · R.
+    std::vector<Eigen::Quaterniond> rotations(static_cast<size_t>(motion.skeleton.num_joints()),
+                                              Eigen::Quaterniond(YUpToRobotFrame()));
+    rotations[static_cast<size_t>(head_joint)] =
+        Eigen::Quaterniond(poses[static_cast<size_t>(head_link)].linear() * YUpToRobotFrame());
+    motion.orientations->push_back(rotations);
+  }
+  const RetargetResult with = Retarget(motion, model, Config(), DetectJointMap(motion.skeleton));
+  HumanMotion positions_only = motion;
+  positions_only.orientations.reset();
+  const RetargetResult without =
+      Retarget(positions_only, model, Config(), DetectJointMap(positions_only.skeleton));
+  const int yaw_k = model.FindPosition("head_yaw_joint");
+  double error_with = 0.0;
+  double error_without = 0.0;
+  for (int f = 0; f < motion.num_frames(); ++f) {
+    error_with = std::max(error_with, std::abs(with.trajectory.positions(f, yaw_k) -
+                                               yaw_truth[static_cast<size_t>(f)]));
+    error_without = std::max(error_without, std::abs(without.trajectory.positions(f, yaw_k) -
+                                                     yaw_truth[static_cast<size_t>(f)]));
+  }
+  EXPECT_LT(error_with, 0.1);
+  EXPECT_GT(error_without, 0.3);
+}
+
 TEST(RetargetTest, RefusesUnknownFileTypes) {
   EXPECT_THROW(ReadHumanMotion("motion.fbx"), std::runtime_error);
 }
