@@ -1,6 +1,8 @@
 #include "core/motion/shape_adaptation.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -45,6 +47,183 @@ std::string Scalar(const std::string& file, const YAML::Node& node, const std::s
   return node[key].Scalar();
 }
 
+double Number(const std::string& file, const YAML::Node& node, const std::string& key, double min,
+              bool min_exclusive) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value) ||
+      (min_exclusive ? !(value > min) : !(value >= min))) {
+    FailAt(file, node,
+           "key '" + key + "': expected a number " + (min_exclusive ? "> " : ">= ") +
+               std::to_string(min) + ", found '" + (node.IsScalar() ? node.Scalar() : "?") + "'");
+  }
+  return value;
+}
+
+int Integer(const std::string& file, const YAML::Node& node, const std::string& key, int min) {
+  int value = 0;
+  if (!node.IsScalar() || !YAML::convert<int>::decode(node, value) || value < min) {
+    FailAt(file, node,
+           "key '" + key + "': expected an integer >= " + std::to_string(min) + ", found '" +
+               (node.IsScalar() ? node.Scalar() : "?") + "'");
+  }
+  return value;
+}
+
+// The `ga:` block: every key optional, defaults from GaOptions.
+GaOptions LoadGaOptions(const std::string& file, const YAML::Node& node, const RobotModel& model) {
+  GaOptions ga;
+  if (!node.IsMap()) FailAt(file, node, "key 'ga': expected a map");
+  RequireKeys(
+      file, node,
+      {"enabled", "population", "generations", "max_rounds", "mutation_rad", "search_radius_rad",
+       "speed_fraction", "smoothness_weight", "orientation_m_per_rad", "stages"},
+      "ga");
+  if (node["enabled"]) {
+    if (!YAML::convert<bool>::decode(node["enabled"], ga.enabled)) {
+      FailAt(file, node["enabled"], "key 'ga.enabled': expected true or false");
+    }
+  }
+  if (node["population"]) ga.population = Integer(file, node["population"], "ga.population", 4);
+  if (node["generations"]) {
+    ga.generations = Integer(file, node["generations"], "ga.generations", 1);
+  }
+  if (node["max_rounds"]) ga.max_rounds = Integer(file, node["max_rounds"], "ga.max_rounds", 1);
+  if (node["mutation_rad"]) {
+    ga.mutation_rad = Number(file, node["mutation_rad"], "ga.mutation_rad", 0.0, true);
+  }
+  if (node["search_radius_rad"]) {
+    ga.search_radius_rad =
+        Number(file, node["search_radius_rad"], "ga.search_radius_rad", 0.0, true);
+  }
+  if (node["speed_fraction"]) {
+    ga.speed_fraction = Number(file, node["speed_fraction"], "ga.speed_fraction", 0.0, true);
+  }
+  if (node["smoothness_weight"]) {
+    ga.smoothness_weight =
+        Number(file, node["smoothness_weight"], "ga.smoothness_weight", 0.0, false);
+  }
+  if (node["orientation_m_per_rad"]) {
+    ga.orientation_m_per_rad =
+        Number(file, node["orientation_m_per_rad"], "ga.orientation_m_per_rad", 0.0, false);
+  }
+  if (node["stages"]) {
+    const YAML::Node stages = node["stages"];
+    if (!stages.IsSequence() || stages.size() == 0) {
+      FailAt(file, stages,
+             "key 'ga.stages': expected a non-empty list of {name, joints, threshold}");
+    }
+    for (const YAML::Node& entry : stages) {
+      if (!entry.IsMap()) FailAt(file, entry, "ga.stages: expected {name, joints, threshold}");
+      RequireKeys(file, entry, {"name", "joints", "threshold"}, "ga stage");
+      GaStage stage;
+      stage.name = Scalar(file, entry, "name");
+      const YAML::Node joints = entry["joints"];
+      if (!joints || !joints.IsSequence() || joints.size() == 0) {
+        FailAt(file, entry,
+               "ga stage '" + stage.name + "': key 'joints': expected a list of names");
+      }
+      for (const YAML::Node& joint : joints) {
+        if (model.FindPosition(joint.Scalar()) < 0) {
+          FailAt(file, joint,
+                 "ga stage '" + stage.name + "': '" + joint.Scalar() +
+                     "' is not a moving joint of robot '" + model.name() + "'");
+        }
+        stage.joints.push_back(joint.Scalar());
+      }
+      if (entry["threshold"]) {
+        stage.threshold = Number(file, entry["threshold"], "threshold", 0.0, false);
+      }
+      ga.stages.push_back(std::move(stage));
+    }
+  } else {
+    ga.stages = DefaultGaStages();
+  }
+  return ga;
+}
+
+Eigen::Vector3d Vector3(const std::string& file, const YAML::Node& node, const std::string& key,
+                        double min) {
+  if (!node.IsSequence() || node.size() != 3)
+    FailAt(file, node, "key '" + key + "': expected [x, y, z]");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = Number(file, node[static_cast<size_t>(i)], key, min, false);
+  }
+  return v;
+}
+
+void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotModel& model,
+                 RetargetConfig* config) {
+  if (!node.IsMap()) FailAt(file, node, "key 'keep_out': expected {boxes, segments}");
+  RequireKeys(file, node, {"boxes", "segments"}, "keep_out");
+  const YAML::Node boxes = node["boxes"];
+  if (!boxes || !boxes.IsSequence()) FailAt(file, node, "keep_out: key 'boxes': expected a list");
+  for (const YAML::Node& entry : boxes) {
+    if (!entry.IsMap())
+      FailAt(file, entry, "keep_out.boxes: expected {link, center, half_extents, clearance_m}");
+    RequireKeys(file, entry, {"link", "center", "half_extents", "clearance_m"}, "keep_out box");
+    KeepOutBox box;
+    const std::string link = Scalar(file, entry, "link");
+    box.link = model.FindLink(link);
+    if (box.link < 0) {
+      FailAt(file, entry, "keep_out box: robot '" + model.name() + "' has no link '" + link + "'");
+    }
+    if (entry["center"]) box.center_link = Vector3(file, entry["center"], "center", -1e9);
+    if (!entry["half_extents"]) FailAt(file, entry, "keep_out box: key 'half_extents' missing");
+    box.half_extents = Vector3(file, entry["half_extents"], "half_extents", 0.0);
+    if (entry["clearance_m"]) {
+      box.half_extents.array() += Number(file, entry["clearance_m"], "clearance_m", 0.0, false);
+    }
+    config->keep_out_boxes.push_back(box);
+  }
+  const YAML::Node segments = node["segments"];
+  if (!segments || !segments.IsSequence()) {
+    FailAt(file, node, "keep_out: key 'segments': expected a list of [key_point, key_point]");
+  }
+  for (const YAML::Node& entry : segments) {
+    if (!entry.IsSequence() || entry.size() != 2) {
+      FailAt(file, entry, "keep_out.segments: expected [key_point, key_point]");
+    }
+    const int a = config->Find(entry[0].Scalar());
+    const int b = config->Find(entry[1].Scalar());
+    if (a < 0 || b < 0) {
+      FailAt(
+          file, entry,
+          "keep_out.segments: '" + (a < 0 ? entry[0] : entry[1]).Scalar() + "' is not a key point");
+    }
+    config->keep_out_segments.emplace_back(a, b);
+  }
+}
+
+void LoadOrientationKeys(const std::string& file, const YAML::Node& node, const RobotModel& model,
+                         RetargetConfig* config) {
+  if (!node.IsSequence()) {
+    FailAt(file, node, "key 'orientations': expected a list of {key_point, link, weight}");
+  }
+  for (const YAML::Node& entry : node) {
+    if (!entry.IsMap()) FailAt(file, entry, "orientations: expected {key_point, link, weight}");
+    RequireKeys(file, entry, {"key_point", "link", "weight", "rest_offset_rpy"}, "orientation");
+    OrientationKey key;
+    const std::string point = Scalar(file, entry, "key_point");
+    key.key_point = config->Find(point);
+    if (key.key_point < 0) FailAt(file, entry, "orientations: '" + point + "' is not a key point");
+    const std::string link = Scalar(file, entry, "link");
+    key.link = model.FindLink(link);
+    if (key.link < 0) {
+      FailAt(file, entry, "orientations: robot '" + model.name() + "' has no link '" + link + "'");
+    }
+    if (entry["weight"]) key.weight = Number(file, entry["weight"], "weight", 0.0, false);
+    if (entry["rest_offset_rpy"]) {
+      const Eigen::Vector3d rpy = Vector3(file, entry["rest_offset_rpy"], "rest_offset_rpy", -10.0);
+      key.R_rest_offset = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                              .toRotationMatrix();
+    }
+    config->orientation_keys.push_back(key);
+  }
+}
+
 }  // namespace
 
 int RetargetConfig::Find(const std::string& name) const {
@@ -57,7 +236,8 @@ int RetargetConfig::Find(const std::string& name) const {
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
   const YAML::Node root = LoadYaml(path, "retarget config");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
-  RequireKeys(path, root, {"key_points", "ik_joints"}, "top level");
+  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed", "keep_out", "orientations"},
+              "top level");
   RetargetConfig config;
   config.source = path;
   const YAML::Node points = root["key_points"];
@@ -114,6 +294,21 @@ RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& mod
              "ik_joints: '" + name + "' is not a moving joint of robot '" + model.name() + "'");
     }
     config.ik_joints.push_back(name);
+  }
+  if (root["ga"]) {
+    config.ga = LoadGaOptions(path, root["ga"], model);
+  } else {
+    config.ga.stages = DefaultGaStages();
+  }
+  if (root["keep_out"]) LoadKeepOut(path, root["keep_out"], model, &config);
+  if (root["orientations"]) LoadOrientationKeys(path, root["orientations"], model, &config);
+  if (root["seed"]) {
+    unsigned long long seed = 0;
+    if (!root["seed"].IsScalar() ||
+        !YAML::convert<unsigned long long>::decode(root["seed"], seed)) {
+      FailAt(path, root["seed"], "key 'seed': expected a non-negative integer");
+    }
+    config.seed = seed;
   }
   return config;
 }
@@ -230,6 +425,40 @@ std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetC
                           .norm());
   }
   return lengths;
+}
+
+void KeepOutOfBoxes(const RetargetConfig& config,
+                    const std::vector<Eigen::Isometry3d>& X_world_link,
+                    Eigen::Matrix3Xd* key_points) {
+  for (const KeepOutBox& box : config.keep_out_boxes) {
+    const Eigen::Isometry3d& X = X_world_link[static_cast<size_t>(box.link)];
+    const Eigen::Vector3d center = X * box.center_link;
+    // World displacement that takes p out of the box sideways, or zero when p is outside.
+    auto push = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+      const Eigen::Vector3d u = X.linear().transpose() * (p - center);
+      if ((u.array().abs() >= box.half_extents.array()).any()) return Eigen::Vector3d::Zero();
+      const double dx = box.half_extents.x() - std::abs(u.x());
+      const double dy = box.half_extents.y() - std::abs(u.y());
+      Eigen::Vector3d d_local = Eigen::Vector3d::Zero();
+      if (dx < dy) {
+        d_local.x() = (u.x() >= 0.0 ? 1.0 : -1.0) * (dx + 1e-6);
+      } else {
+        d_local.y() = (u.y() >= 0.0 ? 1.0 : -1.0) * (dy + 1e-6);
+      }
+      return X.linear() * d_local;
+    };
+    for (const auto& [a, b] : config.keep_out_segments) {
+      auto p_a = key_points->col(a);
+      auto p_b = key_points->col(b);
+      const Eigen::Vector3d d = push(p_a);
+      p_a += d;
+      p_b += d;
+      for (const double t : {0.25, 0.5, 0.75, 1.0}) {
+        const Eigen::Vector3d along = push(p_a + t * (p_b - p_a));
+        p_b += along / t;
+      }
+    }
+  }
 }
 
 Eigen::Matrix3Xd AdaptShape(const Eigen::Matrix3Xd& human_key_points, const RetargetConfig& config,

@@ -1,11 +1,14 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/motion/genetic_search.h"
 #include "core/motion/human_motion.h"
 #include "core/robot/robot_model.h"
 
@@ -22,12 +25,51 @@ struct KeyPoint {
   double weight = 1.0;
 };
 
+/// A box on the robot that the arms' targets are kept out of (`keep_out.boxes`).
+struct KeepOutBox {
+  /// Index into RobotModel::links(): the box moves with this link.
+  int link = -1;
+  /// Centre in the link frame and half extents along the link axes (m), already grown by the
+  /// clearance.
+  Eigen::Vector3d center_link = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
+/// A robot link whose orientation follows a key point's joint rotation, where the input motion
+/// has rotations (BVH) (`orientations:` in retarget.yaml).
+struct OrientationKey {
+  /// Index into RetargetConfig::key_points: its skeleton joint (through the joint map) gives
+  /// the rotation.
+  int key_point = -1;
+  /// Index into RobotModel::links().
+  int link = -1;
+  /// IK residual weight per radian.
+  double weight = 0.3;
+  /// R_link = R_joint_rest_to_now · R_rest_offset: the link's orientation when the skeleton is
+  /// at its rest pose (all joint rotations zero), in the robot world frame with the robot at
+  /// q = 0 facing +x. Identity for the head (both upright, facing forward).
+  Eigen::Matrix3d R_rest_offset = Eigen::Matrix3d::Identity();
+};
+
 /// The retargeting description of a robot (`retarget.yaml` beside its URDF).
 struct RetargetConfig {
   /// Parents come before their children; key_points[0] is the root.
   std::vector<KeyPoint> key_points;
   /// Coordinates the per-frame IK solves, by joint name.
   std::vector<std::string> ik_joints;
+  /// The genetic local search after the IK (`ga:`; absent keys keep the GaOptions defaults).
+  GaOptions ga;
+  /// Orientation targets taken from the input's joint rotations when it has them.
+  std::vector<OrientationKey> orientation_keys;
+  /// Keep-out boxes and the key-point segments (parent, child; e.g. elbow → wrist) kept out of
+  /// them: a target point or segment inside a box is moved out sideways (along the box's x or y,
+  /// whichever is shorter) before the IK, so a hand brought to the hip does not put the
+  /// forearm through the pelvis.
+  std::vector<KeepOutBox> keep_out_boxes;
+  std::vector<std::pair<int, int>> keep_out_segments;
+  /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
+  /// give the same output.
+  uint64_t seed = 1;
   std::string source;
 
   int Find(const std::string& name) const;
@@ -35,7 +77,8 @@ struct RetargetConfig {
 
 /// Reads a retarget.yaml and resolves it against the robot. Throws std::runtime_error
 /// "FILE:LINE: ..." on unknown keys, a parent that is not an earlier key point, a marker the
-/// robot lacks, an unknown or fixed ik joint, or a missing root.
+/// robot lacks, an unknown or fixed ik joint, a missing root, or a `ga:` value out of range
+/// (see retarget.yaml) or naming a joint the robot lacks.
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model);
 
 /// Which human skeleton joint stands for each key point, plus "left_hip" and "right_hip",
@@ -67,6 +110,13 @@ std::vector<Eigen::Matrix3Xd> HumanKeyPoints(const HumanMotion& motion, const Jo
 /// The robot's segment length to each key point from its parent (m), measured at the default
 /// pose with the model's FK; 0 for the root.
 std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetConfig& config);
+
+/// Moves the key points of config.keep_out_segments out of config.keep_out_boxes, the boxes
+/// placed by the link poses X_world_link (FK of the robot): a segment's first point inside a
+/// box moves both points; a point along it inside a box moves the second point.
+void KeepOutOfBoxes(const RetargetConfig& config,
+                    const std::vector<Eigen::Isometry3d>& X_world_link,
+                    Eigen::Matrix3Xd* key_points);
 
 /// Shape adaptation (the paper's Eq. 2–3): walks the key points parents first and sets
 /// p_r[i] = p_r[parent] + (p_h[i] − p_h[parent]) / ‖p_h[i] − p_h[parent]‖ · L[i], starting from

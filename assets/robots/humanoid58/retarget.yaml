@@ -27,3 +27,65 @@ ik_joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
             right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint,
             right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
             right_wrist_pitch_joint]
+# orientations: robot links whose orientation follows a key point's skeleton joint rotation
+#   when the input has rotations (BVH; HumanML3D positions have none). The target is
+#   R_link = R_joint(t) * R_rest_offset, where R_joint(t) is the joint's rotation from the
+#   skeleton's rest pose (all channels zero), in the robot frame, turned with the base, and
+#   rest_offset_rpy [roll, pitch, yaw] (rad) the link's orientation at the skeleton's rest pose
+#   with the robot at q = 0. The head needs none (upright, facing forward in both). weight is
+#   the IK residual weight per radian; the GA counts an orientation error as
+#   ga.orientation_m_per_rad metres per radian.
+orientations:
+  - {key_point: head, link: head_pitch_link, weight: 0.3, rest_offset_rpy: [0, 0, 0]}
+# keep_out: boxes on the robot (link frame: centre, half extents, grown by clearance_m) that
+#   the listed key-point segments are kept out of. A target point inside a box, or an elbow ->
+#   wrist segment crossing it, is moved out sideways (along the box's x or y, the shorter way)
+#   before the IK, so hands brought to the hips do not push the forearms into the pelvis (the
+#   robot's pelvis is wider than a human's at the same shoulder width). Boxes are those of the
+#   URDF collision geometry (pelvis, chest, thighs); clearance_m covers the forearm radius
+#   (0.04 m) plus a margin; the thighs' is smaller so that arms hanging at the default pose
+#   stay clear of it.
+keep_out:
+  boxes:
+    - {link: pelvis,          center: [0, 0, 0],   half_extents: [0.11, 0.13, 0.08], clearance_m: 0.05}
+    - {link: waist_roll_link, center: [0, 0, 0.2], half_extents: [0.10, 0.13, 0.17], clearance_m: 0.03}
+    - {link: left_hip_pitch_link,  center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
+    - {link: right_hip_pitch_link, center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
+  segments: [[left_elbow, left_wrist], [right_elbow, right_wrist]]
+# ga: the genetic local search after the IK (the paper's Algorithm 1). Each stage is a
+#   real-coded GA over its joints (elitist, so it never makes the fitness worse), minimising
+#   f = 1 - 1/(N+M) [sum_j exp(-|p_j - p^_j|) + sum_m exp(-orientation_m_per_rad * angle_m)]
+#   over the N weighted key points and the M orientation targets (f ~ mean error in metres for
+#   small errors). Rounds of all stages repeat until every stage's f <= its threshold F_i or
+#   max_rounds. Genes stay within the joint limits, within search_radius_rad of the IK result
+#   and within speed_fraction * velocity limit * dt of the previous frame (no velocity spikes);
+#   smoothness_weight * sum (q - q_prev)^2 [rad^2] is added to what the GA minimises.
+#   Every key is optional; the values below are the defaults. `rehearse retarget --no-ga`
+#   turns it off; `--seed` overrides seed.
+ga:
+  enabled: true
+  population: 16
+  generations: 8
+  max_rounds: 2
+  mutation_rad: 0.04
+  search_radius_rad: 0.25
+  speed_fraction: 0.8
+  smoothness_weight: 0.01
+  orientation_m_per_rad: 0.1
+  stages:
+    - name: body
+      joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
+               head_yaw_joint, head_roll_joint, head_pitch_joint]
+      threshold: 0.001
+    - name: elbow
+      joints: [left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint,
+               right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint]
+      threshold: 0.001
+    - name: wrist
+      joints: [left_elbow_pitch_joint, left_wrist_yaw_joint, left_wrist_roll_joint,
+               left_wrist_pitch_joint,
+               right_elbow_pitch_joint, right_wrist_yaw_joint, right_wrist_roll_joint,
+               right_wrist_pitch_joint]
+      threshold: 0.001
+# seed: random seed of the genetic search (same input + config + seed = same output).
+seed: 1

@@ -72,6 +72,83 @@ TEST(RetargetConfigTest, RefusesMalformedConfigs) {
   EXPECT_THAT(ConfigError("keypoints: []\n"), HasSubstr("unknown key 'keypoints'"));
 }
 
+TEST(RetargetConfigTest, ShippedGeneticSearchSettings) {
+  const RetargetConfig& config = Config();
+  EXPECT_TRUE(config.ga.enabled);
+  EXPECT_EQ(config.seed, 1u);
+  ASSERT_EQ(config.ga.stages.size(), 3u);
+  EXPECT_EQ(config.ga.stages[0].name, "body");
+  EXPECT_EQ(config.ga.stages[0].joints.size(), 6u);
+  EXPECT_EQ(config.ga.stages[1].joints.size(), 6u);
+  EXPECT_EQ(config.ga.stages[2].joints.size(), 8u);
+  EXPECT_DOUBLE_EQ(config.ga.stages[2].threshold, 0.001);
+  EXPECT_EQ(config.ga.population, 16);
+}
+
+TEST(RetargetConfigTest, RefusesMalformedGeneticSearchSettings) {
+  const std::string head =
+      "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\nik_joints: []\n";
+  EXPECT_THAT(ConfigError(head + "ga:\n  population: 2\n"),
+              HasSubstr(":5: key 'ga.population': expected an integer >= 4, found '2'"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  mutation_rad: -1\n"),
+              HasSubstr(":5: key 'ga.mutation_rad': expected a number > 0"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  popsize: 8\n"), HasSubstr("unknown key 'popsize'"));
+  EXPECT_THAT(ConfigError(head + "ga:\n  stages:\n    - {name: body, joints: [tail_joint]}\n"),
+              HasSubstr(":6: ga stage 'body': 'tail_joint' is not a moving joint"));
+  EXPECT_THAT(ConfigError(head + "seed: minus one\n"),
+              HasSubstr(":4: key 'seed': expected a non-negative integer"));
+  // Accepted: a partial block keeps the other defaults.
+  const std::string path = ::testing::TempDir() + "/partial_ga_retarget.yaml";
+  std::ofstream(path) << head + "ga:\n  enabled: false\n  generations: 3\nseed: 42\n";
+  const RetargetConfig config = LoadRetargetConfig(path, Humanoid());
+  EXPECT_FALSE(config.ga.enabled);
+  EXPECT_EQ(config.ga.generations, 3);
+  EXPECT_EQ(config.ga.population, GaOptions{}.population);
+  EXPECT_EQ(config.ga.stages.size(), 3u);
+  EXPECT_EQ(config.seed, 42u);
+}
+
+TEST(KeepOutTest, AForearmThroughThePelvisIsMovedOutSideways) {
+  const RetargetConfig& config = Config();
+  ASSERT_FALSE(config.keep_out_boxes.empty());
+  ASSERT_EQ(config.keep_out_segments.size(), 2u);
+  const auto X =
+      ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), Humanoid().default_positions());
+  Eigen::Matrix3Xd points = RobotKeyPoints(Humanoid().default_positions());
+  const int elbow = config.Find("left_elbow");
+  const int wrist = config.Find("left_wrist");
+  const int right_wrist = config.Find("right_wrist");
+  // The left hand brought across the front of the pelvis: its wrist inside the pelvis box.
+  points.col(elbow) = Eigen::Vector3d(0.05, 0.2, 0.05);
+  points.col(wrist) = Eigen::Vector3d(0.05, 0.05, -0.02);
+  const Eigen::Matrix3Xd before = points;
+  KeepOutOfBoxes(config, X, &points);
+  // Pelvis box (0.11, 0.13, 0.08) grown by 0.05: no point along the forearm is left in it.
+  EXPECT_NE(points.col(wrist), before.col(wrist));
+  for (const double t : {0.25, 0.5, 0.75, 1.0}) {
+    const Eigen::Vector3d p = points.col(elbow) + t * (points.col(wrist) - points.col(elbow));
+    EXPECT_TRUE(std::abs(p.x()) >= 0.16 - 1e-9 || std::abs(p.y()) >= 0.18 - 1e-9 ||
+                std::abs(p.z()) >= 0.13 - 1e-9)
+        << "t " << t << ": " << p.transpose();
+  }
+  EXPECT_EQ(points.col(elbow), before.col(elbow));
+  // Arms hanging at the default pose are clear of every box and stay where they were.
+  EXPECT_EQ(points.col(right_wrist), before.col(right_wrist));
+}
+
+TEST(KeepOutTest, RefusesMalformedBoxes) {
+  const std::string head =
+      "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\nik_joints: []\n";
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes:\n    - {link: tail, half_extents: [1, 1, "
+                                 "1]}\n  segments: []\n"),
+              HasSubstr(":6: keep_out box: robot 'humanoid58' has no link 'tail'"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes: []\n  segments: [[pelvis, hand]]\n"),
+              HasSubstr("keep_out.segments: 'hand' is not a key point"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes:\n    - {link: pelvis, half_extents: [1, "
+                                 "1]}\n  segments: []\n"),
+              HasSubstr("key 'half_extents': expected [x, y, z]"));
+}
+
 TEST(ShapeAdaptationTest, RobotLengthsAndHumanDirections) {
   const std::vector<double> lengths = RobotSegmentLengths(Humanoid(), Config());
   EXPECT_EQ(lengths[0], 0.0);
