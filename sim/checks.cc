@@ -30,6 +30,9 @@ void ValidateSafetyConfig(const core::SafetyConfig& config, const core::RobotMod
   if (!(replay.rate_hz > 0.0)) {
     throw std::invalid_argument("physics_replay.rate_hz: expected a rate > 0 Hz");
   }
+  if (!(replay.release_rate_hz > 0.0)) {
+    throw std::invalid_argument("physics_replay.release_rate_hz: expected a rate > 0 Hz");
+  }
   if (replay.solver_iterations < 1 || replay.assisted_solver_iterations < 1) {
     throw std::invalid_argument(
         "physics_replay.solver_iterations and assisted_solver_iterations: expected at least 1");

@@ -1,6 +1,7 @@
 #include "sim/contact_stable_pd.h"
 
 #include <cassert>
+#include <cmath>
 
 #include <Eigen/Geometry>
 
@@ -122,6 +123,7 @@ const Eigen::VectorXd& ContactStablePd::Torques(
   }
   llt_.compute(A_);
   qdd_ = llt_.solve(b_);
+  f_.resize(0);
   if (!supports.empty()) {
     // Schur complement on the support constraints J q̈ = r with r = −J q̇ / dt:
     // (J A⁻¹ Jᵀ) λ = r − J A⁻¹ b, lightly regularised because two straight legs make J
@@ -148,6 +150,98 @@ const Eigen::VectorXd& ContactStablePd::Torques(
   }
   for (int k = 0; k < n_; ++k) {
     tau_[k] -= (dt_s * kd[k] + dt_s * dt_s * kp[k]) * qdd_[6 + k];
+  }
+  return tau_;
+}
+
+void ContactStablePd::FillSupportJacobians(const std::vector<TreeBody>& bodies,
+                                           const std::vector<int>& supports,
+                                           const Eigen::VectorXd& v,
+                                           const Eigen::Matrix<double, 6, 1>& base_velocity) {
+  const int size = 6 + n_;
+  const auto rows = static_cast<Eigen::Index>(6 * supports.size());
+  J_.resize(rows, size);
+  for (size_t s = 0; s < supports.size(); ++s) {
+    BodyJacobian(bodies, supports[s], n_, p_ref_,
+                 J_.middleRows(static_cast<Eigen::Index>(6 * s), 6));
+  }
+  velocity_.resize(size);
+  velocity_.head<6>() = base_velocity;
+  velocity_.tail(n_) = v;
+}
+
+void ContactStablePd::Solve(const std::vector<int>& supports,
+                            const Eigen::VectorXd* support_velocity, double dt_s) {
+  A_ = M_;
+  b_ = -h_;
+  for (int k = 0; k < n_; ++k) {
+    if (fixed_[k]) {
+      b_[6 + k] += tau_[k];
+    } else {
+      A_(6 + k, 6 + k) += damping_[k];
+      b_[6 + k] += tau_pd_[k];
+    }
+  }
+  llt_.compute(A_);
+  qdd_ = llt_.solve(b_);
+  f_.resize(0);
+  if (!supports.empty()) {
+    // As in Torques, with the supports ending the step at support_velocity:
+    // J (q̇ + dt q̈) = w.
+    const auto rows = static_cast<Eigen::Index>(6 * supports.size());
+    Y_ = llt_.solve(J_.transpose());
+    S_.noalias() = J_ * Y_;
+    const double epsilon = 1e-10 * S_.trace() / static_cast<double>(rows);
+    S_.diagonal().array() += epsilon;
+    ldlt_.compute(S_);
+    rhs_.noalias() = J_ * velocity_;
+    if (support_velocity != nullptr) rhs_ -= *support_velocity;
+    rhs_ *= -1.0 / dt_s;
+    rhs_.noalias() -= J_ * qdd_;
+    f_ = ldlt_.solve(rhs_);
+    qdd_.noalias() += Y_ * f_;
+  }
+  for (int k = 0; k < n_; ++k) {
+    if (!fixed_[k]) tau_[k] = tau_pd_[k] - damping_[k] * qdd_[6 + k];
+  }
+}
+
+const Eigen::VectorXd& ContactStablePd::ClampedTorques(
+    const std::vector<TreeBody>& bodies, const std::vector<int>& supports,
+    const Eigen::VectorXd& kp, const Eigen::VectorXd& kd, const Eigen::VectorXd& q_error,
+    const Eigen::VectorXd& v, const Eigen::VectorXd& v_ref, const Eigen::VectorXd& tau_ff,
+    const Eigen::Matrix<double, 6, 1>& base_velocity, double dt_s,
+    const Eigen::VectorXd& effort_limit, const Eigen::VectorXd* support_velocity) {
+  assert(kp.size() == n_ && kd.size() == n_ && q_error.size() == n_ && v.size() == n_ &&
+         v_ref.size() == n_ && tau_ff.size() == n_ && effort_limit.size() == n_);
+  assert(support_velocity == nullptr ||
+         support_velocity->size() == static_cast<Eigen::Index>(6 * supports.size()));
+  tau_pd_.resize(n_);
+  damping_.resize(n_);
+  tau_.resize(n_);
+  fixed_.setConstant(n_, false);
+  for (int k = 0; k < n_; ++k) {
+    tau_pd_[k] = kp[k] * (q_error[k] - dt_s * v[k]) + kd[k] * (v_ref[k] - v[k]) + tau_ff[k];
+    damping_[k] = dt_s * kd[k] + dt_s * dt_s * kp[k];
+  }
+  if (!supports.empty()) FillSupportJacobians(bodies, supports, v, base_velocity);
+  consistent_ = false;
+  for (int pass = 0; pass < kMaxClampPasses; ++pass) {
+    Solve(supports, support_velocity, dt_s);
+    bool clamped = false;
+    for (int k = 0; k < n_; ++k) {
+      const double limit = effort_limit[k];
+      if (fixed_[k] || !(limit > 0.0) || !std::isfinite(limit)) continue;
+      if (std::abs(tau_[k]) > limit) {
+        tau_[k] = std::copysign(limit, tau_[k]);
+        fixed_[k] = true;
+        clamped = true;
+      }
+    }
+    if (!clamped) {
+      consistent_ = true;
+      break;
+    }
   }
   return tau_;
 }

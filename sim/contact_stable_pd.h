@@ -68,6 +68,39 @@ class ContactStablePd {
                                  const Eigen::VectorXd& tau_ff,
                                  const Eigen::Matrix<double, 6, 1>& base_velocity, double dt_s);
 
+  /// The same prediction with the torques clamped at `effort_limit` (n, N·m or N; a limit ≤ 0
+  /// or non-finite means none) and the held supports asked to end the step with the spatial
+  /// velocities `support_velocity` (6 per support, [ω; v at p_world_ref], world frame; nullptr:
+  /// at rest). A joint whose PD torque exceeds its limit gets the limit as a given torque and
+  /// the system is solved again, so the predicted accelerations and support wrenches are those
+  /// of the torques actually applied; up to kMaxClampPasses solves, after which the remaining
+  /// excess is clamped without a new solve (consistent() is then false). saturated() tells
+  /// which joints were clamped.
+  const Eigen::VectorXd& ClampedTorques(const std::vector<TreeBody>& bodies,
+                                        const std::vector<int>& supports, const Eigen::VectorXd& kp,
+                                        const Eigen::VectorXd& kd, const Eigen::VectorXd& q_error,
+                                        const Eigen::VectorXd& v, const Eigen::VectorXd& v_ref,
+                                        const Eigen::VectorXd& tau_ff,
+                                        const Eigen::Matrix<double, 6, 1>& base_velocity,
+                                        double dt_s, const Eigen::VectorXd& effort_limit,
+                                        const Eigen::VectorXd* support_velocity);
+
+  /// The torques of the last Torques or ClampedTorques (n).
+  const Eigen::VectorXd& torques() const { return tau_; }
+
+  /// Solves ClampedTorques makes at most.
+  static constexpr int kMaxClampPasses = 4;
+
+  /// The wrench each support receives from its hold in the last Torques or ClampedTorques, 6
+  /// per support in the order of `supports`: [moment about p_world_ref (N·m); force (N)], world
+  /// frame. Empty without supports.
+  const Eigen::VectorXd& support_wrenches() const { return f_; }
+  /// ClampedTorques: which joints (n) were clamped at their effort limit.
+  const Eigen::ArrayX<bool>& saturated() const { return fixed_; }
+  /// ClampedTorques: whether the torques, accelerations and wrenches come from one solve (no
+  /// clamp left after the last pass).
+  bool consistent() const { return consistent_; }
+
   /// The mass matrix of the last ComputeDynamics (kg, kg·m, kg·m²).
   const Eigen::MatrixXd& mass_matrix() const { return M_; }
   /// The gravity generalized force h of the last ComputeDynamics (M q̈ + h = τ).
@@ -81,7 +114,19 @@ class ContactStablePd {
                            const Eigen::Vector3d& p_world_ref, Eigen::Ref<Eigen::MatrixXd> J);
 
  private:
+  // Solves the held system for the torque split in tau_pd_ (PD part, joints free) and tau_
+  // (joints in fixed_, given torques), with J_ and velocity_ already filled; writes qdd_, f_
+  // and the torques of the free joints into tau_.
+  void Solve(const std::vector<int>& supports, const Eigen::VectorXd* support_velocity,
+             double dt_s);
+  void FillSupportJacobians(const std::vector<TreeBody>& bodies, const std::vector<int>& supports,
+                            const Eigen::VectorXd& v,
+                            const Eigen::Matrix<double, 6, 1>& base_velocity);
+
   int n_ = 0;
+  bool consistent_ = true;
+  Eigen::VectorXd tau_pd_, damping_;
+  Eigen::ArrayX<bool> fixed_;
   Eigen::Vector3d p_ref_ = Eigen::Vector3d::Zero();
   Eigen::MatrixXd M_, A_, J_, Y_, S_;
   Eigen::VectorXd h_, b_, qdd_, f_, tau_, velocity_, rhs_;

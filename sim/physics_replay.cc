@@ -117,6 +117,10 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   world_options.solver_iterations =
       assisted ? params_.assisted_solver_iterations : params_.solver_iterations;
   world_options.warm_start_contacts = true;
+  if (!assisted) {
+    world_options.release_substeps =
+        std::max(1, static_cast<int>(std::ceil(params_.release_rate_hz / params_.rate_hz - 1e-9)));
+  }
   World world(world_options);
   RobotBuildOptions build;
   build.fixed_base = false;
@@ -132,6 +136,7 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
     build.warm_start_implicit_pd = true;
   } else {
     build.pd_mode = PdMode::kStableContact;
+    build.hold_supports = params_.hold_stance;
     for (int link : feet) build.support_links.push_back(model.link(link).name);
   }
   std::vector<bool> tracked(static_cast<size_t>(model.num_positions()), true);
@@ -262,6 +267,11 @@ core::CheckOutcome PhysicsReplayCheck::Run(const core::MotionInput& input) const
   outcome.passed = outcome.violations.empty();
   outcome.figures["sim_steps"] = static_cast<double>(played);
   outcome.figures["max_tracking_error_rad"] = max_tracking;
+  if (!assisted) {
+    outcome.figures["held_stance_fraction"] =
+        executed > 0 ? static_cast<double>(robot.held_steps()) / static_cast<double>(executed)
+                     : 0.0;
+  }
   if (assisted) {
     outcome.figures["max_assist_force_n"] = max_force;
     outcome.figures["max_assist_torque_nm"] = max_torque;

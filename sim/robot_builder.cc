@@ -600,6 +600,8 @@ void SimRobot::Build() {
     // The static part of the prediction's tree: parents, coordinates, masses, inertias.
     tree_.resize(static_cast<size_t>(num_bodies));
     may_support_.assign(static_cast<size_t>(num_bodies), support_links.empty() ? 1 : 0);
+    held_.assign(static_cast<size_t>(num_bodies), 0);
+    X_world_held_.assign(static_cast<size_t>(num_bodies), Eigen::Isometry3d::Identity());
     for (int l : support_links)
       may_support_[static_cast<size_t>(link_body_[static_cast<size_t>(l)])] = 1;
     for (int b = 0; b < num_bodies; ++b) {
@@ -652,6 +654,7 @@ void SimRobot::SetState(const Eigen::Isometry3d& X_world_root, const Eigen::Vect
     multibody_->setBaseOmega(btVector3(0, 0, 0));
   }
   multibody_->clearForcesAndTorques();
+  ReleaseHolds();
   // A new state: last step's PD torques are no guess for it.
   if (last_pd_torques_.size() > 0) last_pd_torques_.setZero();
   btAlignedObjectArray<btQuaternion> world_to_local;
@@ -777,12 +780,28 @@ void SimRobot::DisablePd() {
   }
 }
 
-void SimRobot::ApplyPd() {
+bool SimRobot::PlanStep(double dt_s) {
+  if (!pd_enabled_ || options_.pd_mode != PdMode::kStableContact || !options_.hold_supports ||
+      options_.fixed_base) {
+    return false;
+  }
+  PlanHold(dt_s);
+  return !hold_planned_;
+}
+
+void SimRobot::ApplyPd(double dt_s, bool new_step) {
   applied_torques_.setZero();
-  saturated_.setConstant(false);
-  if (!pd_enabled_) return;
+  if (new_step) {
+    saturated_.setConstant(false);
+    step_held_ = options_.hold_supports && options_.pd_mode == PdMode::kStableContact &&
+                 !options_.fixed_base;
+  }
+  if (!pd_enabled_) {
+    ReleaseHolds();
+    return;
+  }
   if (options_.pd_mode == PdMode::kStableContact) {
-    ApplyStableContactPd();
+    ApplyStableContactPd(dt_s);
     return;
   }
   const bool implicit = options_.pd_mode == PdMode::kImplicit;
@@ -812,14 +831,13 @@ void SimRobot::ApplyPd() {
     if (std::abs(tau) > limit) {
       tau = std::copysign(limit, tau);
       saturated_[i] = true;
-      ++saturation_counts_[i];
     }
     applied_torques_[i] = tau;
     multibody_->addJointTorque(b - 1, tau);
   }
 }
 
-void SimRobot::ApplyStableContactPd() {
+void SimRobot::PredictStableContact() {
   // The tree at the current state: Bullet body frames are at the centre of mass along the
   // principal axes; joint axes pass through the anchor link's URDF frame origin.
   BodyPosesWorld(&X_world_body_);
@@ -839,7 +857,8 @@ void SimRobot::ApplyStableContactPd() {
   // Supports: the bodies that may be one and touched the ground in the last step.
   supports_.clear();
   if (options_.fixed_base) supports_.push_back(0);
-  for (const Contact& contact : GroundContacts()) {
+  ground_ = GroundContacts();
+  for (const Contact& contact : ground_) {
     const int b = link_body_[static_cast<size_t>(contact.link_a)];
     if (may_support_[static_cast<size_t>(b)] &&
         std::find(supports_.begin(), supports_.end(), b) == supports_.end()) {
@@ -866,13 +885,21 @@ void SimRobot::ApplyStableContactPd() {
     spd_tau_ff_[c] = tau_ff_[i];
   }
   // Base velocity at the reference point, the base's centre of mass: Bullet's own.
-  Eigen::Matrix<double, 6, 1> base_velocity;
-  base_velocity << ToEigen(multibody_->getBaseOmega()), ToEigen(multibody_->getBaseVel());
+  base_velocity_ << ToEigen(multibody_->getBaseOmega()), ToEigen(multibody_->getBaseVel());
   stable_pd_.ComputeDynamics(tree_, static_cast<int>(n), tree_[0].p_world_com,
                              world_->options().gravity_world);
+}
+
+void SimRobot::ApplyStableContactPd(double dt_s) {
+  if (options_.hold_supports && !options_.fixed_base) {
+    ApplyHeldSupportPd(dt_s);
+    return;
+  }
+  PredictStableContact();
+  const auto n = static_cast<Eigen::Index>(q_of_coordinate_.size());
   const Eigen::VectorXd& tau =
       stable_pd_.Torques(tree_, supports_, spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_,
-                         spd_tau_ff_, base_velocity, world_->dt_s());
+                         spd_tau_ff_, base_velocity_, dt_s);
   for (Eigen::Index c = 0; c < n; ++c) {
     const auto i = static_cast<Eigen::Index>(q_of_coordinate_[static_cast<size_t>(c)]);
     const double limit =
@@ -881,16 +908,230 @@ void SimRobot::ApplyStableContactPd() {
     if (std::abs(torque) > limit) {
       torque = std::copysign(limit, torque);
       saturated_[i] = true;
-      ++saturation_counts_[i];
     }
     applied_torques_[i] = torque;
     multibody_->addJointTorque(body_of_q_[static_cast<size_t>(i)] - 1, torque);
   }
 }
 
-void SimRobot::AfterStep() {
+void SimRobot::PlanHold(double dt) {
+  PredictStableContact();
+  const Eigen::Vector3d& p_ref = tree_[0].p_world_com;
+  // Each support ends the step at rest, less the part of its pose error (from its hold pose)
+  // corrected per step. A support not held in the last step is held where it is.
+  support_velocity_.resize(static_cast<Eigen::Index>(6 * supports_.size()));
+  const double gain = options_.hold_correction / dt;
+  for (size_t s = 0; s < supports_.size(); ++s) {
+    const auto b = static_cast<size_t>(supports_[s]);
+    const Eigen::Isometry3d& X = X_world_body_[b];
+    if (!held_[b]) X_world_held_[b] = X;
+    const Eigen::Isometry3d& X_hold = X_world_held_[b];
+    const Eigen::AngleAxisd rotation(X_hold.linear() * X.linear().transpose());
+    const Eigen::Vector3d w = gain * rotation.angle() * rotation.axis();
+    const Eigen::Vector3d v_body = gain * (X_hold.translation() - X.translation());
+    support_velocity_.segment<3>(static_cast<Eigen::Index>(6 * s)) = w;
+    support_velocity_.segment<3>(static_cast<Eigen::Index>(6 * s + 3)) =
+        v_body - w.cross(X.translation() - p_ref);
+  }
+  const auto n = static_cast<Eigen::Index>(q_of_coordinate_.size());
+  spd_effort_.resize(n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    spd_effort_[c] = effort_limits_[q_of_coordinate_[static_cast<size_t>(c)]];
+  }
+  stable_pd_.ClampedTorques(tree_, supports_, spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_,
+                            spd_tau_ff_, base_velocity_, dt, spd_effort_, &support_velocity_);
+  hold_planned_ = !supports_.empty() && stable_pd_.consistent() && HoldIsFeasible(ground_);
+  planned_dt_s_ = dt;
+  planned_ = true;
+}
+
+void SimRobot::ApplyHeldSupportPd(double dt_s) {
+  if (!planned_ || planned_dt_s_ != dt_s) PlanHold(dt_s);
+  planned_ = false;
+  const bool hold = hold_planned_;
+  const Eigen::Vector3d& p_ref = tree_[0].p_world_com;
+  const Eigen::VectorXd& tau = stable_pd_.torques();
+  const auto n = static_cast<Eigen::Index>(q_of_coordinate_.size());
+
+  held_list_.clear();
+  held_normal_force_n_.clear();
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    const bool now =
+        hold && std::binary_search(supports_.begin(), supports_.end(), static_cast<int>(b));
+    if ((held_[b] != 0) != now) SetContactResponse(static_cast<int>(b), !now);
+    held_[b] = now ? 1 : 0;
+  }
+  step_held_ = step_held_ && hold;
+  if (hold) {
+    const Eigen::VectorXd& wrenches = stable_pd_.support_wrenches();
+    for (size_t s = 0; s < supports_.size(); ++s) {
+      const int b = supports_[s];
+      const Eigen::Vector3d moment_ref = wrenches.segment<3>(static_cast<Eigen::Index>(6 * s));
+      const Eigen::Vector3d force = wrenches.segment<3>(static_cast<Eigen::Index>(6 * s + 3));
+      // Bullet takes link forces at the body's centre of mass.
+      const Eigen::Vector3d& p_com = X_world_body_[static_cast<size_t>(b)].translation();
+      const Eigen::Vector3d moment_com = moment_ref - (p_com - p_ref).cross(force);
+      if (b == 0) {
+        multibody_->addBaseForce(ToBt(force));
+        multibody_->addBaseTorque(ToBt(moment_com));
+      } else {
+        multibody_->addLinkForce(b - 1, ToBt(force));
+        multibody_->addLinkTorque(b - 1, ToBt(moment_com));
+      }
+      held_list_.push_back(b);
+      held_normal_force_n_.push_back(force.z());
+    }
+  }
+  const Eigen::ArrayX<bool>& clamped = stable_pd_.saturated();
+  for (Eigen::Index c = 0; c < n; ++c) {
+    const auto i = static_cast<Eigen::Index>(q_of_coordinate_[static_cast<size_t>(c)]);
+    const double torque = tau[c];
+    if (clamped[c]) {
+      saturated_[i] = true;
+    }
+    applied_torques_[i] = torque;
+    multibody_->addJointTorque(body_of_q_[static_cast<size_t>(i)] - 1, torque);
+  }
+}
+
+namespace {
+
+// A point of a support touches the floor when it is at most this far from it (m).
+constexpr double kHoldTouchDistance = 1e-4;
+
+// Twice the signed area of triangle (o, a, b): positive when b is left of o→a.
+double Cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Convex hull of `points`, counter-clockwise (Andrew's monotone chain); collinear points
+// dropped.
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (points.size() < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && Cross2(hull[k - 2], hull[k - 1], points[i]) <= 1e-12) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && Cross2(hull[k - 2], hull[k - 1], points[i]) <= 1e-12) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+}  // namespace
+
+bool SimRobot::HoldIsFeasible(const std::vector<Contact>& ground) const {
+  const double mu = world_->options().ground_friction * options_.friction;
+  const Eigen::Vector3d& p_ref = tree_[0].p_world_com;
+  const Eigen::VectorXd& wrenches = stable_pd_.support_wrenches();
+  std::vector<Eigen::Vector2d> points;
+  for (size_t s = 0; s < supports_.size(); ++s) {
+    const int b = supports_[s];
+    const Eigen::Vector3d n_ref = wrenches.segment<3>(static_cast<Eigen::Index>(6 * s));
+    const Eigen::Vector3d force = wrenches.segment<3>(static_cast<Eigen::Index>(6 * s + 3));
+    // Unilateral: the floor pushes, within the friction cone.
+    if (!(force.z() > 0.0) || !(force.head<2>().norm() <= mu * force.z())) return false;
+    // The support polygon: this body's points touching a level floor (a hold never starts
+    // in the air).
+    points.clear();
+    double floor_z = 0.0;
+    for (const Contact& contact : ground) {
+      if (link_body_[static_cast<size_t>(contact.link_a)] != b) continue;
+      if (contact.distance_m > kHoldTouchDistance) continue;
+      if (contact.normal_world.z() < 0.99) return false;  // not a level floor
+      points.push_back(contact.p_world_a.head<2>());
+      floor_z += contact.p_world_b.z();
+    }
+    if (points.size() < 3) return false;
+    floor_z /= static_cast<double>(points.size());
+    const std::vector<Eigen::Vector2d> hull = ConvexHull(points);
+    if (hull.size() < 3) return false;
+    // Centre of pressure: the point of the floor about which the wrench has no horizontal
+    // moment.
+    const double dz = floor_z - p_ref.z();
+    const Eigen::Vector3d cop(p_ref.x() + (dz * force.x() - n_ref.y()) / force.z(),
+                              p_ref.y() + (n_ref.x() + dz * force.y()) / force.z(), floor_z);
+    const Eigen::Vector2d c = cop.head<2>();
+    double mean_radius = 0.0;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d& a = hull[i];
+      const Eigen::Vector2d& e = hull[(i + 1) % hull.size()];
+      const double length = (e - a).norm();
+      if (!(length > 0.0)) return false;
+      if (Cross2(a, e, c) / length < options_.hold_cop_margin_m) return false;
+      mean_radius += (a - c).norm() / static_cast<double>(hull.size());
+    }
+    // Friction: lateral force and torsion about the vertical through the centre of pressure
+    // inside an elliptic limit surface, the torsion capacity being μ f_z times a lever of half
+    // the mean distance of the polygon's vertices from the centre of pressure (for the
+    // humanoid58 sole, 0.22 m × 0.10 m, 5–35 % under the mean distance of a uniformly pressed
+    // sole from it, the lever of sliding friction).
+    const Eigen::Vector3d n_cop = n_ref - (cop - p_ref).cross(force);
+    const double lateral = force.head<2>().norm() / (mu * force.z());
+    const double torsion = std::abs(n_cop.z()) / (mu * force.z() * 0.5 * mean_radius);
+    if (lateral * lateral + torsion * torsion > 1.0) return false;
+  }
+  return true;
+}
+
+void SimRobot::SetContactResponse(int body, bool respond) {
+  btMultiBodyLinkCollider* collider = bodies_[static_cast<size_t>(body)].collider;
+  if (collider == nullptr) return;
+  const int flags = collider->getCollisionFlags();
+  collider->setCollisionFlags(respond ? flags & ~btCollisionObject::CF_NO_CONTACT_RESPONSE
+                                      : flags | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+}
+
+void SimRobot::ReleaseHolds() {
+  for (size_t b = 0; b < held_.size(); ++b) {
+    if (held_[b]) SetContactResponse(static_cast<int>(b), true);
+    held_[b] = 0;
+  }
+  held_list_.clear();
+  held_normal_force_n_.clear();
+}
+
+void SimRobot::EndStep() {
+  if (step_held_ && pd_enabled_) ++held_steps_;
+  for (Eigen::Index i = 0; i < saturated_.size(); ++i) {
+    if (saturated_[i]) ++saturation_counts_[i];
+  }
+}
+
+void SimRobot::AfterStep(double dt_s) {
+  if (!held_list_.empty()) {
+    // Bullet solved no rows for held supports: their points report the hold's normal force,
+    // split evenly.
+    btDispatcher* dispatcher = world_->bullet_world()->getDispatcher();
+    for (size_t h = 0; h < held_list_.size(); ++h) {
+      const btCollisionObject* collider = bodies_[static_cast<size_t>(held_list_[h])].collider;
+      int count = 0;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+          btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+          if (manifold->getBody0() != collider && manifold->getBody1() != collider) continue;
+          for (int p = 0; p < manifold->getNumContacts(); ++p) {
+            if (pass == 0) {
+              ++count;
+            } else {
+              manifold->getContactPoint(p).m_appliedImpulse =
+                  held_normal_force_n_[h] * dt_s / count;
+            }
+          }
+        }
+        if (count == 0) break;
+      }
+    }
+  }
   if (!pd_enabled_ || options_.pd_mode != PdMode::kImplicit) return;
-  const double dt = world_->dt_s();
+  const double dt = dt_s;
   for (size_t k = 0; k < pd_constraints_.size(); ++k) {
     if (!pd_constraints_[k]) continue;
     const auto i = static_cast<Eigen::Index>(k);
@@ -901,7 +1142,6 @@ void SimRobot::AfterStep() {
     last_pd_torques_[i] = applied_torques_[i] - ff;
     if (limit > 0.0 && std::abs(applied_torques_[i]) >= limit * (1.0 - 1e-9)) {
       saturated_[i] = true;
-      ++saturation_counts_[i];
     }
   }
 }
@@ -1012,7 +1252,7 @@ std::vector<Contact> SimRobot::GroundContacts(double max_distance_m) const {
   std::vector<Contact> contacts;
   const btMultiBodyDynamicsWorld* dynamics = world_->bullet_world();
   const btDispatcher* dispatcher = dynamics->getDispatcher();
-  const double dt = world_->dt_s();
+  const double dt = world_->last_step_dt_s();
   for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
     const btPersistentManifold* manifold =
         const_cast<btDispatcher*>(dispatcher)->getManifoldByIndexInternal(m);

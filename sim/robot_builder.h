@@ -104,6 +104,25 @@ struct RobotBuildOptions {
   /// link of their Bullet body touched the ground in the last step (normally the feet). Empty:
   /// every body that touched the ground.
   std::vector<std::string> support_links;
+  /// PdMode::kStableContact only: hold the supports with the prediction's own constraint
+  /// instead of Bullet's contacts while a hold is physically possible. Each step the prediction
+  /// (with the torques clamped at the effort limits and re-solved, see
+  /// ContactStablePd::ClampedTorques) gives the wrench that keeps every support at the pose it
+  /// had when its hold began. When, for every support, that wrench pushes (normal force > 0),
+  /// stays inside the Coulomb friction cone (ground friction × friction), keeps its centre of
+  /// pressure inside the support's polygon of ground contact points (at least
+  /// hold_cop_margin_m from its edges) and its torsion within friction, the wrench is applied to
+  /// the supports as an external force and Bullet solves no contact rows for them in that step
+  /// (their colliders answer no contact); otherwise every support is released to Bullet's
+  /// contacts for the step, as without this option. Contacts of other links are untouched.
+  /// A held support ends the step at rest, pulled back to its hold pose (drift from the
+  /// neglected Coriolis terms) at hold_correction per step. Held support points report the
+  /// support's normal force split evenly (GroundContacts).
+  bool hold_supports = false;
+  /// hold_supports: the centre of pressure must stay this far inside the support polygon (m).
+  double hold_cop_margin_m = 0.005;
+  /// hold_supports: the fraction of a held support's pose error removed per step (0–1).
+  double hold_correction = 0.2;
   /// Bullet clamps every generalized velocity (joint rad/s or m/s, base m/s and rad/s) to this
   /// after each constraint impulse; Bullet's default of 100 is too low for a falling robot.
   double max_coordinate_velocity = 1000.0;
@@ -249,6 +268,13 @@ class SimRobot {
   /// PdMode::kStableContact: the Bullet bodies held still in the last step's prediction.
   const std::vector<int>& stable_pd_supports() const { return supports_; }
 
+  /// PdMode::kStableContact with hold_supports: the Bullet bodies held by the prediction's
+  /// constraint (not by Bullet's contacts) in the last step; empty when they were released.
+  const std::vector<int>& held_supports() const { return held_list_; }
+  /// Number of World steps since construction in which the supports were held throughout
+  /// (hold_supports).
+  int64_t held_steps() const { return held_steps_; }
+
   /// The Bullet multibody (owned by this robot), for code inside sim/.
   btMultiBody* bullet_multibody() { return multibody_.get(); }
   const btMultiBody* bullet_multibody() const { return multibody_.get(); }
@@ -277,9 +303,21 @@ class SimRobot {
 
   SimRobot(World* world, const core::RobotModel& model, const RobotBuildOptions& options);
   void Build();
-  void ApplyPd();
-  void ApplyStableContactPd();
-  void AfterStep();
+  // Stable PD with held supports: plans the step of dt_s (prediction and hold decision) and
+  // returns whether the supports must be released, i.e. the world should take the step in
+  // substeps (WorldOptions::release_substeps). False for every other PD mode.
+  bool PlanStep(double dt_s);
+  // Applies PD control for a step (or substep) of dt_s; new_step is false for the second and
+  // later substeps of one World::Step (saturation flags accumulate over them).
+  void ApplyPd(double dt_s, bool new_step);
+  // Counts the saturations of the Step that just ended.
+  void EndStep();
+  void PredictStableContact();
+  void ApplyStableContactPd(double dt_s);
+  void PlanHold(double dt_s);
+  void ApplyHeldSupportPd(double dt_s);
+  void ReleaseHolds();
+  void AfterStep(double dt_s);
   bool StateIsFinite() const;
   // Model link of child shape `shape_index` of body `body` (-1 when unknown).
   int LinkOfShape(int body, int shape_index) const;
@@ -322,7 +360,23 @@ class SimRobot {
   std::vector<int> supports_;
   std::vector<int> q_of_coordinate_;
   std::vector<Eigen::Isometry3d> X_world_body_;
-  Eigen::VectorXd spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_, spd_tau_ff_;
+  Eigen::VectorXd spd_kp_, spd_kd_, spd_q_error_, spd_v_, spd_v_ref_, spd_tau_ff_, spd_effort_;
+  // hold_supports: per body whether it is held and its hold pose; the held bodies of the last
+  // step with the normal force of each; the end-of-step velocity asked of each support.
+  bool HoldIsFeasible(const std::vector<Contact>& ground) const;
+  void SetContactResponse(int body, bool respond);
+  std::vector<Contact> ground_;
+  Eigen::Matrix<double, 6, 1> base_velocity_ = Eigen::Matrix<double, 6, 1>::Zero();
+  bool planned_ = false;
+  bool hold_planned_ = false;
+  double planned_dt_s_ = 0.0;
+  std::vector<char> held_;
+  std::vector<Eigen::Isometry3d> X_world_held_;
+  std::vector<int> held_list_;
+  std::vector<double> held_normal_force_n_;
+  int64_t held_steps_ = 0;
+  bool step_held_ = false;
+  Eigen::VectorXd support_velocity_;
 };
 
 /// Builds a Bullet multibody for `model` in `world` and returns it (owned by the world, valid

@@ -44,11 +44,15 @@ struct RobotOverlapFilter : public btOverlapFilterCallback {
 
 }  // namespace
 
-World::World(const WorldOptions& options) : options_(options) {
+World::World(const WorldOptions& options) : options_(options), last_step_dt_s_(options.dt_s) {
   if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
     throw std::invalid_argument(
         "WorldOptions.dt_s: expected a positive time step in seconds, found " +
         std::to_string(options_.dt_s));
+  }
+  if (options_.release_substeps < 1) {
+    throw std::invalid_argument("WorldOptions.release_substeps: expected at least 1, found " +
+                                std::to_string(options_.release_substeps));
   }
   if (options_.solver_iterations < 1) {
     throw std::invalid_argument("WorldOptions.solver_iterations: expected at least 1, found " +
@@ -104,12 +108,23 @@ SimRobot& World::Adopt(std::unique_ptr<SimRobot> robot) {
 }
 
 StepStatus World::Step() {
-  for (auto& robot : robots_) robot->ApplyPd();
-  dynamics_world_->stepSimulation(options_.dt_s, 0);
+  bool split = false;
+  if (options_.release_substeps > 1) {
+    for (auto& robot : robots_) split = robot->PlanStep(options_.dt_s) || split;
+  }
+  const int substeps = split ? options_.release_substeps : 1;
+  const double h = options_.dt_s / substeps;
+  for (int i = 0; i < substeps; ++i) {
+    for (auto& robot : robots_) robot->ApplyPd(h, i == 0);
+    dynamics_world_->stepSimulation(h, 0);
+    last_step_dt_s_ = h;
+    for (auto& robot : robots_) robot->AfterStep(h);
+  }
   ++num_steps_;
+  if (split) ++num_split_steps_;
   StepStatus status = StepStatus::kOk;
   for (auto& robot : robots_) {
-    robot->AfterStep();
+    robot->EndStep();
     if (!robot->StateIsFinite()) status = StepStatus::kNonFiniteState;
   }
   return status;

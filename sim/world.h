@@ -36,6 +36,11 @@ struct WorldOptions {
   /// contacts then converge in far fewer iterations; see
   /// RobotBuildOptions::warm_start_implicit_pd for the PD rows.
   bool warm_start_contacts = false;
+  /// A step in which a robot that holds its supports itself (RobotBuildOptions::hold_supports)
+  /// has to release them to Bullet's contacts is taken as this many equal substeps instead of
+  /// one: stiff ankles against Bullet's contact solve need a shorter step than the held stance.
+  /// 1: never split.
+  int release_substeps = 1;
   /// Gravity in the world frame (m/s²); the world is z-up.
   Eigen::Vector3d gravity_world{0.0, 0.0, -9.81};
   /// Whether there is a static ground plane z = 0 (normal +z).
@@ -79,8 +84,11 @@ class World {
 
   /// Advances the simulation by dt_s: applies every robot's PD control (explicit torques from
   /// the current state, or the implicit PD constraints; see PdMode), then calls
-  /// `stepSimulation(dt_s, 0)` (one step, no substeps). Bullet clears joint torques and base
-  /// forces added before the call afterwards.
+  /// `stepSimulation(dt_s, 0)` (one step, no Bullet substeps). When a robot holding its
+  /// supports has to release them in this step and release_substeps > 1, the step is made of
+  /// release_substeps calls of dt_s / release_substeps, each with the PD control of its own
+  /// substep (forces added before Step() act in the first only). Bullet clears joint torques
+  /// and base forces added before the call afterwards.
   StepStatus Step();
 
   /// Runs Bullet's collision detection at the current poses without advancing time
@@ -96,6 +104,11 @@ class World {
   double time_s() const { return static_cast<double>(num_steps_) * options_.dt_s; }
   /// Number of Step() calls so far.
   int64_t num_steps() const { return num_steps_; }
+  /// Number of Step() calls taken in release_substeps substeps.
+  int64_t num_split_steps() const { return num_split_steps_; }
+  /// Length of Bullet's last step (s): dt_s, or dt_s / release_substeps after a split step
+  /// (contact impulses of the last step are over this time).
+  double last_step_dt_s() const { return last_step_dt_s_; }
 
   /// Robots in the order they were added; owned by the world, valid for its lifetime.
   int num_robots() const { return static_cast<int>(robots_.size()); }
@@ -116,6 +129,8 @@ class World {
 
   WorldOptions options_;
   int64_t num_steps_ = 0;
+  int64_t num_split_steps_ = 0;
+  double last_step_dt_s_ = 0.0;
   // Destruction order matters: robots remove their objects from the dynamics world first,
   // then the world goes, then what it points to.
   std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration_;

@@ -29,7 +29,9 @@ balance:
   margin_m: 0.0                 # centre of mass must be this far inside the support polygon
 
 physics_replay:
-  rate_hz: 240.0                # fixed time step of 1/240 s
+  rate_hz: 120.0                # fixed time step of 1/120 s
+  release_rate_hz: 240.0        # steps where a foot cannot be held: substeps of 1/240 s
+  hold_stance: true             # stance feet held by the stable PD while friction allows
   solver_iterations: 5          # standing free: contacts only (stable PD outside the solver)
   assisted_solver_iterations: 20  # base on its own trajectory: PD rows in the solver too
   stiffness_per_effort: 20.0    # kp = this * effort limit: the limit is reached at 0.05 rad error

@@ -40,6 +40,8 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, Field>>>> 
        {{"contact_distance_m", &c.balance.contact_distance_m}, {"margin_m", &c.balance.margin_m}}},
       {"physics_replay",
        {{"rate_hz", &pr.rate_hz},
+        {"release_rate_hz", &pr.release_rate_hz},
+        {"hold_stance", &pr.hold_stance},
         {"solver_iterations", &pr.solver_iterations},
         {"assisted_solver_iterations", &pr.assisted_solver_iterations},
         {"stiffness_per_effort", &pr.stiffness_per_effort},

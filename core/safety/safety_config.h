@@ -55,7 +55,14 @@ struct SafetyConfig {
 
   struct PhysicsReplay {
     /// Physics rate (Hz; the fixed time step is its inverse).
-    double rate_hz = 240.0;
+    double rate_hz = 120.0;
+    /// A robot standing free holds its feet with the stable-PD prediction while the contact
+    /// wrench allows it; a step in which it cannot (a foot tipping, slipping or lifting) is split
+    /// into substeps of at most 1 / release_rate_hz s for Bullet's contact solve (Hz).
+    double release_rate_hz = 240.0;
+    /// Hold the stance feet with the stable-PD prediction while physically possible (false:
+    /// Bullet's contacts carry the feet in every step, which needs rate_hz ≥ 240).
+    bool hold_stance = true;
     /// Constraint-solver iterations for a robot standing free (the solver sees only contacts)
     /// and for one whose base is assisted along its trajectory (PD rows in the solver too).
     int solver_iterations = 5;

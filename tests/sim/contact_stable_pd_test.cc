@@ -137,6 +137,46 @@ TEST(ContactStablePdTest, HeldSupportTakesTheLoadOffTheJoint) {
   EXPECT_LT(free, held);
 }
 
+TEST(ContactStablePdTest, ClampedTorquesSolveAgainWithTheLimitAsTheTorque) {
+  // The pendulum of HeldSupportTakesTheLoadOffTheJoint with the base held, without gravity: a
+  // 10 N·m limit below the PD torque makes the joint a 10 N·m torque source, and the prediction
+  // is that of 10 N·m on 1 kg·m² (not of the unclamped torque).
+  std::vector<TreeBody> tree(2);
+  tree[0].mass_kg = 1.0;
+  tree[0].I_world_com = 0.01 * Eigen::Matrix3d::Identity();
+  tree[1].parent = 0;
+  tree[1].coordinate = 0;
+  tree[1].mass_kg = 1.0;
+  tree[1].p_world_com = Eigen::Vector3d(1, 0, 0);
+  tree[1].axis_world = Eigen::Vector3d::UnitZ();
+  const Eigen::VectorXd kp = Eigen::VectorXd::Constant(1, 1000.0);
+  const Eigen::VectorXd kd = Eigen::VectorXd::Constant(1, 50.0);
+  const Eigen::VectorXd error = Eigen::VectorXd::Constant(1, 0.1);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(1);
+  const Eigen::Matrix<double, 6, 1> still = Eigen::Matrix<double, 6, 1>::Zero();
+  constexpr double kDt = 1.0 / 240.0;
+  ContactStablePd spd;
+  spd.ComputeDynamics(tree, 1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const double unclamped = spd.Torques(tree, {0}, kp, kd, error, zero, zero, zero, still, kDt)[0];
+  ASSERT_GT(unclamped, 10.0);
+  const Eigen::VectorXd limit = Eigen::VectorXd::Constant(1, 10.0);
+  const double clamped =
+      spd.ClampedTorques(tree, {0}, kp, kd, error, zero, zero, zero, still, kDt, limit, nullptr)[0];
+  EXPECT_DOUBLE_EQ(clamped, 10.0);
+  EXPECT_TRUE(spd.saturated()[0]);
+  EXPECT_TRUE(spd.consistent());
+  EXPECT_NEAR(spd.accelerations()[6], 10.0, 1e-6);
+  // The hold on the base cancels the motor's reaction on it, −10 N·m about z.
+  ASSERT_EQ(spd.support_wrenches().size(), 6);
+  EXPECT_NEAR(spd.support_wrenches()[2], 10.0, 1e-6);
+  // A limit above the PD torque changes nothing.
+  const Eigen::VectorXd loose = Eigen::VectorXd::Constant(1, 1e6);
+  EXPECT_NEAR(
+      spd.ClampedTorques(tree, {0}, kp, kd, error, zero, zero, zero, still, kDt, loose, nullptr)[0],
+      unclamped, 1e-9);
+  EXPECT_FALSE(spd.saturated()[0]);
+}
+
 class StableContactPdTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -159,6 +199,92 @@ TEST_F(StableContactPdTest, FallsWhenTheFeetAreNotHeldInThePrediction) {
         build->support_links = {"pelvis"};
       });
   EXPECT_GT(figures.max_tilt_rad, 0.5);
+}
+
+// Held stance at 120 Hz with released steps split in two, as the physics replay runs it.
+void HeldStance(RobotBuildOptions* build) {
+  build->pd_mode = PdMode::kStableContact;
+  build->hold_supports = true;
+  build->support_links = {"left_ankle_roll_link", "right_ankle_roll_link"};
+}
+void At120HzSplitInTwo(WorldOptions* world) {
+  world->dt_s = 1.0 / 120.0;
+  world->release_substeps = 2;
+}
+
+TEST_F(StableContactPdTest, HeldStanceCarriesTheWholeWeight) {
+  WorldOptions world_options;
+  world_options.solver_iterations = 5;
+  world_options.warm_start_contacts = true;
+  At120HzSplitInTwo(&world_options);
+  World world(world_options);
+  RobotBuildOptions build;
+  build.self_collision = false;
+  HeldStance(&build);
+  SimRobot& robot = AddRobot(world, model(), build);
+  const Eigen::VectorXd q0 = model().default_positions();
+  const Eigen::VectorXd kp = 20.0 * model().effort_limits();
+  robot.SetPdGains(kp, 0.05 * kp);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation().z() = 0.93;
+  robot.SetState(X, q0);
+  robot.SetPdTargets(q0, Eigen::VectorXd::Zero(q0.size()));
+  for (int step = 0; step < 120; ++step) ASSERT_EQ(world.Step(), StepStatus::kOk);
+  ASSERT_EQ(robot.held_supports().size(), 2u);
+  EXPECT_GT(robot.held_steps(), 110);
+  // The held feet report the hold's normal force: together the robot's weight.
+  double total_n = 0.0;
+  for (const Contact& contact : robot.GroundContacts()) total_n += contact.normal_force_n;
+  EXPECT_NEAR(total_n, 9.81 * model().total_mass_kg(), 0.03 * 9.81 * model().total_mass_kg());
+}
+
+TEST_F(StableContactPdTest, HeldStanceStandsAnElbowStepWithSaturation) {
+  const int elbow = Q("right_elbow_pitch_joint");
+  const testing::StandingFigures figures = testing::RunStanding(
+      model(), 2.0, [elbow](double t, Eigen::VectorXd* q) { (*q)[elbow] = t >= 0.2 ? -1.5 : 0.0; },
+      5, HeldStance, At120HzSplitInTwo);
+  testing::ExpectStands(figures);
+  EXPECT_GT(figures.saturated_steps, 0);
+  EXPECT_LE(figures.max_abs_torque_over_limit, 1.0 + 1e-9);
+  EXPECT_GT(figures.held_steps, figures.steps * 9 / 10);
+}
+
+TEST_F(StableContactPdTest, TheHoldIsReleasedWhenTheRobotTips) {
+  // Leaning past the toes: the centre of pressure the hold would need leaves the soles, the
+  // feet go to Bullet's contacts (in 240-Hz substeps) and the robot falls.
+  const int waist = Q("waist_pitch_joint");
+  const int left = Q("left_shoulder_pitch_joint");
+  const int right = Q("right_shoulder_pitch_joint");
+  const testing::StandingFigures figures = testing::RunStanding(
+      model(), 3.0,
+      [&](double t, Eigen::VectorXd* q) {
+        (*q)[waist] = 1.2 * testing::Ramp(t, 0.0, 1.5);
+        (*q)[left] = -1.5 * testing::Ramp(t, 0.0, 1.5);
+        (*q)[right] = -1.5 * testing::Ramp(t, 0.0, 1.5);
+      },
+      5, HeldStance, At120HzSplitInTwo);
+  EXPECT_GT(figures.max_tilt_rad, 0.5);
+  EXPECT_GT(figures.split_steps, 0);
+  EXPECT_LT(figures.held_steps, figures.steps - figures.split_steps / 2);
+}
+
+TEST_F(StableContactPdTest, TheHoldNeedsFriction) {
+  // A fast waist twist on a floor of friction 0.05: the torsion and shear the hold would need
+  // exceed friction, so those steps are released (and split), far more than at friction 1.
+  const int waist = Q("waist_yaw_joint");
+  auto twist = [waist](double t, Eigen::VectorXd* q) {
+    (*q)[waist] = 0.8 * std::sin(2 * M_PI * 1.0 * t);
+  };
+  const testing::StandingFigures grippy =
+      testing::RunStanding(model(), 2.0, twist, 5, HeldStance, At120HzSplitInTwo);
+  const testing::StandingFigures slippery = testing::RunStanding(
+      model(), 2.0, twist, 5,
+      [](RobotBuildOptions* build) {
+        HeldStance(build);
+        build->friction = 0.05;
+      },
+      At120HzSplitInTwo);
+  EXPECT_GT(slippery.split_steps, grippy.split_steps + 20);
 }
 
 TEST_F(StableContactPdTest, RejectsAnUnknownSupportLink) {

@@ -1,6 +1,8 @@
-// The two PD modes the physics replay uses must make humanoid58 stand, squat, clamp at the
-// effort limits and replay bit-identically: the contact-aware stable PD (robot standing free,
-// 5 solver iterations) and warm-started implicit PD rows (assisted base, 20 iterations).
+// The PD modes the physics replay uses must make humanoid58 stand, squat, clamp at the effort
+// limits and replay bit-identically: the contact-aware stable PD with the stance held by its
+// own prediction at 120 Hz (robot standing free; released steps in two 240-Hz substeps), the
+// same on Bullet's contacts alone at 240 Hz (5 solver iterations), and warm-started implicit PD
+// rows (assisted base, 20 iterations).
 
 #include <cmath>
 #include <string>
@@ -24,6 +26,7 @@ struct ModeCase {
   std::string name;
   int iterations;
   std::function<void(RobotBuildOptions*)> configure;
+  std::function<void(WorldOptions*)> configure_world = nullptr;
 };
 
 class PdModeStandingTest : public ::testing::TestWithParam<ModeCase> {
@@ -36,7 +39,8 @@ class PdModeStandingTest : public ::testing::TestWithParam<ModeCase> {
   int Q(const std::string& joint) const { return model().FindPosition(joint); }
   StandingFigures Run(double seconds,
                       const std::function<void(double, Eigen::VectorXd*)>& pose) const {
-    return RunStanding(model(), seconds, pose, GetParam().iterations, GetParam().configure);
+    return RunStanding(model(), seconds, pose, GetParam().iterations, GetParam().configure,
+                       GetParam().configure_world);
   }
 
   core::LoadedRobot loaded_;
@@ -92,6 +96,16 @@ TEST_P(PdModeStandingTest, IsDeterministic) {
 INSTANTIATE_TEST_SUITE_P(
     ReplayModes, PdModeStandingTest,
     ::testing::Values(
+        ModeCase{"StableContactHeld120", 5,
+                 [](RobotBuildOptions* build) {
+                   build->pd_mode = PdMode::kStableContact;
+                   build->hold_supports = true;
+                   build->support_links = {"left_ankle_roll_link", "right_ankle_roll_link"};
+                 },
+                 [](WorldOptions* world) {
+                   world->dt_s = 1.0 / 120.0;
+                   world->release_substeps = 2;
+                 }},
         ModeCase{"StableContact5", 5,
                  [](RobotBuildOptions* build) {
                    build->pd_mode = PdMode::kStableContact;

@@ -39,6 +39,9 @@ core::BoundTrajectory Motion(double seconds,
 
 int Q(const std::string& joint) { return Humanoid().FindPosition(joint); }
 
+// The default physics rate.
+const double kRateHz = core::SafetyConfig::PhysicsReplay{}.rate_hz;
+
 double Ramp(double t, double t0, double t1) {
   return t <= t0 ? 0.0 : t >= t1 ? 1.0 : 0.5 - 0.5 * std::cos(M_PI * (t - t0) / (t1 - t0));
 }
@@ -58,8 +61,29 @@ bool HasViolation(const core::CheckOutcome& outcome, const std::string& what_pre
 TEST(PhysicsReplayTest, StandingStillStandsTheWholeClip) {
   const core::CheckOutcome outcome = Replay(Motion(3.0, [](double, Eigen::VectorXd*) {}));
   EXPECT_TRUE(outcome.passed) << (outcome.violations.empty() ? "" : outcome.violations[0].what);
-  EXPECT_EQ(outcome.figures.at("sim_steps"), 3.0 * 240);
+  EXPECT_EQ(outcome.figures.at("sim_steps"), 3.0 * kRateHz);
   EXPECT_LT(outcome.figures.at("max_tracking_error_rad"), 0.1);
+  // Standing on flat feet, the stance is held by the stable-PD prediction nearly throughout.
+  EXPECT_GT(outcome.figures.at("held_stance_fraction"), 0.95);
+}
+
+TEST(PhysicsReplayTest, HeldStanceAndBulletContactsAtTheFineRateAgree) {
+  // The same gesture with the stance held at 120 Hz (the default) and with the feet on
+  // Bullet's contacts alone at 240 Hz (hold_stance off): the robot moves the same.
+  const auto motion = Motion(3.0, [](double t, Eigen::VectorXd* q) {
+    (*q)[Q("right_shoulder_pitch_joint")] = -1.2 * Ramp(t, 0.0, 1.5);
+    (*q)[Q("waist_yaw_joint")] = 0.3 * Ramp(t, 0.5, 2.0);
+  });
+  const core::CheckOutcome held = Replay(motion);
+  core::SafetyConfig::PhysicsReplay fine;
+  fine.rate_hz = 240.0;
+  fine.hold_stance = false;
+  const core::CheckOutcome contacts = Replay(motion, fine);
+  ASSERT_TRUE(held.passed);
+  ASSERT_TRUE(contacts.passed);
+  EXPECT_EQ(contacts.figures.at("held_stance_fraction"), 0.0);
+  EXPECT_NEAR(held.figures.at("max_tracking_error_rad"),
+              contacts.figures.at("max_tracking_error_rad"), 0.02);
 }
 
 TEST(PhysicsReplayTest, ASlowGesturePasses) {
@@ -81,7 +105,7 @@ TEST(PhysicsReplayTest, LeaningPastTheToesFalls) {
   ASSERT_FALSE(outcome.passed);
   EXPECT_TRUE(HasViolation(outcome, "fall:"));
   EXPECT_EQ(outcome.violations[0].subject, "pelvis");
-  EXPECT_LT(outcome.figures.at("sim_steps"), 3.0 * 240) << "the replay stops at the fall";
+  EXPECT_LT(outcome.figures.at("sim_steps"), 3.0 * kRateHz) << "the replay stops at the fall";
   EXPECT_THAT(outcome.notes.back(), HasSubstr("replay stopped"));
 }
 
@@ -148,7 +172,7 @@ TEST(PhysicsReplayTest, AVendorRobotStandsThroughTheWholeGate) {
   }
   const core::CheckOutcome outcome = PhysicsReplayCheck({}, {}).Run({*h1, motion});
   EXPECT_TRUE(outcome.passed) << (outcome.violations.empty() ? "" : outcome.violations[0].what);
-  EXPECT_EQ(outcome.figures.at("sim_steps"), 2.0 * 240);
+  EXPECT_EQ(outcome.figures.at("sim_steps"), 2.0 * kRateHz);
 }
 
 TEST(PhysicsReplayTest, FingerJointsAreTheHandJoints) {

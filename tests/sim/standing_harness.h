@@ -2,7 +2,8 @@
 
 // A standing-robot harness shared by the PD-mode tests: plays a motion on humanoid58 the way
 // the physics replay does (fingers locked, no self-collision, kp = 20 × effort limit,
-// kd = 0.05 × kp, 240 Hz, a 0.5-s settle) and measures how well it stands.
+// kd = 0.05 × kp, 240 Hz unless the world options say otherwise, a 0.5-s settle) and measures
+// how well it stands.
 
 #include <algorithm>
 #include <cmath>
@@ -37,14 +38,19 @@ struct StandingFigures {
   int saturated_steps = 0;
   double max_abs_torque_over_limit = 0.0;  // max |τ| / effort limit over tracked joints
   Eigen::VectorXd q_end;
+  int64_t held_steps = 0;   // steps with the supports held (RobotBuildOptions::hold_supports)
+  int64_t split_steps = 0;  // steps taken in substeps (WorldOptions::release_substeps)
+  int64_t steps = 0;        // all steps, the settle included
 };
 
 /// Plays `pose` (joint targets at motion time t, 30 fps) for `seconds` after the settle with
-/// `iterations` solver iterations; `configure` chooses the PD mode on the build options.
-inline StandingFigures RunStanding(const core::RobotModel& robot_model, double seconds,
-                                   const std::function<void(double, Eigen::VectorXd*)>& pose,
-                                   int iterations,
-                                   const std::function<void(RobotBuildOptions*)>& configure) {
+/// `iterations` solver iterations; `configure` chooses the PD mode on the build options and
+/// `configure_world` (when set) the world options (time step, substeps).
+inline StandingFigures RunStanding(
+    const core::RobotModel& robot_model, double seconds,
+    const std::function<void(double, Eigen::VectorXd*)>& pose, int iterations,
+    const std::function<void(RobotBuildOptions*)>& configure,
+    const std::function<void(WorldOptions*)>& configure_world = nullptr) {
   const int nq = robot_model.num_positions();
   core::BoundTrajectory motion;
   const int frames = static_cast<int>(std::round(seconds * 30)) + 1;
@@ -63,6 +69,8 @@ inline StandingFigures RunStanding(const core::RobotModel& robot_model, double s
   world_options.dt_s = 1.0 / kRateHz;
   world_options.solver_iterations = iterations;
   world_options.warm_start_contacts = true;
+  if (configure_world) configure_world(&world_options);
+  const double rate_hz = 1.0 / world_options.dt_s;
   World world(world_options);
   RobotBuildOptions build;
   build.self_collision = false;
@@ -89,10 +97,10 @@ inline StandingFigures RunStanding(const core::RobotModel& robot_model, double s
                         robot_model.FindPosition("right_ankle_roll_joint")};
   const Eigen::VectorXd effort = robot_model.effort_limits();
   StandingFigures figures;
-  const auto steps = static_cast<int>(std::ceil((kSettleS + seconds) * kRateHz - 1e-9));
+  const auto steps = static_cast<int>(std::ceil((kSettleS + seconds) * rate_hz - 1e-9));
   size_t segment = 0;
   for (int step = 0; step < steps; ++step) {
-    const double t_sim = step / kRateHz;
+    const double t_sim = step / rate_hz;
     const bool settling = t_sim < kSettleS;
     const double t = settling ? 0.0 : t_sim - kSettleS;
     while (segment + 2 < motion.times_s.size() && motion.times_s[segment + 1] <= t) ++segment;
@@ -129,6 +137,9 @@ inline StandingFigures RunStanding(const core::RobotModel& robot_model, double s
     }
   }
   figures.q_end = robot.JointPositions();
+  figures.held_steps = robot.held_steps();
+  figures.split_steps = world.num_split_steps();
+  figures.steps = world.num_steps();
   return figures;
 }
 
