@@ -53,10 +53,14 @@ void ContactStablePd::ComputeDynamics(const std::vector<TreeBody>& bodies, int n
   }
   // All spatial quantities share one frame and point, so M_ij = S_jᵀ (I_i^c S_i) for every
   // ancestor j of i, and the base columns are I_i^c S_i itself.
+  subspaces_.resize(num_bodies);
+  for (size_t b = 1; b < num_bodies; ++b) {
+    if (bodies[b].coordinate >= 0) subspaces_[b] = MotionSubspace(bodies[b], p_world_ref);
+  }
   for (size_t b = 1; b < num_bodies; ++b) {
     const TreeBody& body = bodies[b];
     if (body.coordinate < 0) continue;
-    const Vector6d S = MotionSubspace(body, p_world_ref);
+    const Vector6d& S = subspaces_[b];
     const double m = composite_mass_[b];
     const Eigen::Vector3d& c = composite_moment_[b];
     Vector6d F;
@@ -68,7 +72,7 @@ void ContactStablePd::ComputeDynamics(const std::vector<TreeBody>& bodies, int n
       const TreeBody& ancestor = bodies[static_cast<size_t>(a)];
       if (ancestor.coordinate < 0) continue;
       const int j = 6 + ancestor.coordinate;
-      M_(j, i) = MotionSubspace(ancestor, p_world_ref).dot(F);
+      M_(j, i) = subspaces_[static_cast<size_t>(a)].dot(F);
       M_(i, j) = M_(j, i);
     }
     M_.block<6, 1>(0, i) = F;

@@ -136,6 +136,8 @@ class ContactStablePd {
   std::vector<double> composite_mass_;
   std::vector<Eigen::Vector3d> composite_moment_;
   std::vector<Eigen::Matrix3d> composite_inertia_;
+  // Motion subspace of each body's joint at p_ref.
+  std::vector<Eigen::Matrix<double, 6, 1>> subspaces_;
 };
 
 }  // namespace rehearse::sim

@@ -24,8 +24,28 @@ namespace rehearse::sim {
 /// (figures `max_assist_force_n`, `max_assist_torque_nm`) instead of calling every step a
 /// fall. Effort saturation is reported per joint in the notes; it does not fail by itself.
 ///
-/// Gains: kp = stiffness_per_effort · effort limit (N·m/rad), kd = damping_s · kp, solved
-/// implicitly (sim::PdMode::kImplicit) with the torque clamped at the effort limit.
+/// Gains: kp = stiffness_per_effort · effort limit (N·m/rad), kd = damping_s · kp, with the
+/// torque clamped at the effort limit. A robot standing free gets the contact-aware stable PD
+/// (sim::PdMode::kStableContact: the end of the step predicted with the mass matrix and the
+/// stance feet held); an assisted base gets implicit PD rows in Bullet's solver
+/// (sim::PdMode::kImplicit, assisted_solver_iterations).
+///
+/// Stepping (robot standing free, `hold_stance`): the replay steps at `rate_hz` (120 Hz) and
+/// the stance feet are held by the stable-PD prediction itself (RobotBuildOptions::
+/// hold_supports): the constraint force of its solve is applied to the feet as the contact
+/// wrench and Bullet solves no contact rows for them — as long as that wrench is one a floor can
+/// give: pushing, inside the friction cone, torsion within friction, centre of pressure at
+/// least 5 mm inside each sole's contact polygon. A step in which it is not (a foot tipping over
+/// its edge, slipping or lifting, a fall starting) releases the feet to Bullet's contacts and is
+/// taken in substeps of at most 1 / `release_rate_hz` (240 Hz), the rate at which Bullet's
+/// contact solve stands the stiff ankles; at 120 Hz it does not. The contacts of every other
+/// link are Bullet's throughout, so the non-foot contact test sees them. The figure
+/// `held_stance_fraction` gives the share of steps held. Falls happen within about 0.02 s of
+/// where a 240-Hz replay on Bullet's contacts alone has them (the bundled examples).
+///
+/// Cost (humanoid58, 10-s clip, 2-core AMD EPYC VM): the 2,520 steps of 240 Hz on Bullet's
+/// contacts took 224 ms; 1,260 held steps at 120 Hz take about 50 ms (see README "Measured").
+/// Deterministic: the same motion gives the same figures, bit for bit, whatever --jobs.
 class PhysicsReplayCheck final : public core::Check {
  public:
   PhysicsReplayCheck(core::SafetyConfig::PhysicsReplay params, std::vector<std::string> foot_links);

@@ -16,6 +16,12 @@
 //     feet as supports, warm-started contacts): Bullet solves only the contacts, here at 10, 5,
 //     3 and 2 iterations; its acceptance (tests/sim/contact_stable_pd_test.cc) holds down to 2.
 //
+// (e) the physics-replay configuration: (d) at 120 Hz with the stance held by the stable-PD
+//     prediction (RobotBuildOptions::hold_supports), Bullet solving no rows for the held feet,
+//     and steps that must release them split into two 240-Hz substeps
+//     (WorldOptions::release_substeps); 5 iterations. The counters add the fraction of steps
+//     held. Its items are 120-Hz steps.
+//
 // items_per_second is physics steps per second (240 of them are one simulated second). The
 // counters give the pelvis height after the run (0.93 m standing) and the number of ground
 // contact points, so a run in which the robot fell is visible.
@@ -51,7 +57,8 @@ bool IsFingerJoint(const std::string& name) {
 }
 
 void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_collision,
-                        PdMode pd_mode, int solver_iterations = 50, bool warm_start = false) {
+                        PdMode pd_mode, int solver_iterations = 50, bool warm_start = false,
+                        bool hold_supports = false, double dt_s = kDt, int release_substeps = 1) {
   const std::string path = Humanoid58Path();
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(("humanoid58 asset absent: " + path).c_str());
@@ -60,7 +67,8 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   const core::LoadedRobot loaded = core::LoadRobotModel(path);
   const core::RobotModel& model = *loaded.model;
   WorldOptions world_options;
-  world_options.dt_s = kDt;
+  world_options.dt_s = dt_s;
+  world_options.release_substeps = release_substeps;
   world_options.solver_iterations = solver_iterations;
   world_options.warm_start_contacts = warm_start;
   World world(world_options);
@@ -68,6 +76,7 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   options.self_collision = self_collision;
   options.pd_mode = pd_mode;
   options.warm_start_implicit_pd = warm_start;
+  options.hold_supports = hold_supports;
   options.support_links = {"left_ankle_roll_link", "right_ankle_roll_link"};
   const Eigen::VectorXd q0 = model.default_positions();
   if (lock_fingers) {
@@ -102,6 +111,10 @@ void StandingHumanoid58(benchmark::State& state, bool lock_fingers, bool self_co
   state.counters["pelvis_z_m"] = robot.BasePose().translation().z();
   state.counters["ground_points"] = static_cast<double>(robot.GroundContacts().size());
   state.counters["sim_s"] = world.time_s();
+  if (hold_supports) {
+    state.counters["held_fraction"] =
+        static_cast<double>(robot.held_steps()) / static_cast<double>(world.num_steps());
+  }
 }
 
 void BM_Humanoid58AllDofSelfCollision(benchmark::State& state) {
@@ -118,6 +131,11 @@ void BM_Humanoid58FingersLockedNoSelfCollisionStableContactPd(benchmark::State& 
   StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kStableContact,
                      static_cast<int>(state.range(0)),
                      /*warm_start=*/true);
+}
+void BM_Humanoid58FingersLockedNoSelfCollisionHeldStance120Hz(benchmark::State& state) {
+  StandingHumanoid58(state, /*lock_fingers=*/true, /*self_collision=*/false, PdMode::kStableContact,
+                     /*solver_iterations=*/5, /*warm_start=*/true, /*hold_supports=*/true,
+                     /*dt_s=*/1.0 / 120.0, /*release_substeps=*/2);
 }
 void BM_Humanoid58AllDofSelfCollisionExplicitPd(benchmark::State& state) {
   StandingHumanoid58(state, /*lock_fingers=*/false, /*self_collision=*/true,
@@ -137,6 +155,7 @@ BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionStableContactPd)
     ->Arg(3)
     ->Arg(2)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionHeldStance120Hz)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58AllDofSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Humanoid58FingersLockedNoSelfCollisionExplicitPd)->Unit(benchmark::kMicrosecond);
 
