@@ -114,7 +114,10 @@ struct RobotBuildOptions {
   /// hold_cop_margin_m from its edges) and its torsion within friction, the wrench is applied to
   /// the supports as an external force and Bullet solves no contact rows for them in that step
   /// (their colliders answer no contact); otherwise every support is released to Bullet's
-  /// contacts for the step, as without this option. Contacts of other links are untouched.
+  /// contacts for the step, as without this option, and the World takes that step in
+  /// WorldOptions::release_substeps substeps. A support point counts for the polygon when it
+  /// is within 0.1 mm of the floor, so a hold never starts in the air. Contacts of other links
+  /// are untouched.
   /// A held support ends the step at rest, pulled back to its hold pose (drift from the
   /// neglected Coriolis terms) at hold_correction per step. Held support points report the
   /// support's normal force split evenly (GroundContacts).
@@ -150,7 +153,9 @@ struct Contact {
   Eigen::Vector3d p_world_b = Eigen::Vector3d::Zero();
   /// Contact normal in the world frame, pointing from B towards A (unit).
   Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();
-  /// Normal force (N) from the last Step() (applied impulse / dt); 0 for kinematic queries.
+  /// Normal force (N) from the last Step() (applied impulse over the last Bullet step); on a
+  /// support held by RobotBuildOptions::hold_supports, the hold's normal force split evenly
+  /// over the support's points; 0 for kinematic queries.
   double normal_force_n = 0.0;
   /// How many contact points the pair has under the distance threshold (1 for single points).
   int num_points = 1;
