@@ -35,6 +35,8 @@ void AddScenarioCommand(CLI::App& app);
 /// `rehearse render MOTION -o OUT.mp4`: a joint trajectory rendered to video (and stills).
 void AddRenderCommand(CLI::App& app);
 
+/// `rehearse run [SCENARIO.yaml] [-o OUTDIR]`: a scenario to video, report and played track.
+void AddRunCommand(CLI::App& app);
 /// Runs the subcommand chosen on the command line; returns the process exit code.
 int RunSelected();
 

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
       "before it performs."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rehearse 0.1.0");
+  rehearse::apps::AddRunCommand(app);
   rehearse::apps::AddInfoCommand(app);
   rehearse::apps::AddValidateCommand(app);
   rehearse::apps::AddRetargetCommand(app);

@@ -1,5 +1,4 @@
 // `rehearse render`: a joint trajectory → MP4 (with optional speech) and/or a PNG still.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/render_support.h"
 #include "apps/robot_options.h"
 #include "core/trajectory/joint_trajectory.h"
 #include "sim/link_hulls.h"
@@ -60,16 +60,6 @@ std::pair<int, int> ParseSize(const std::string& text) {
                                 text + "'");
   }
   return {width, height};
-}
-
-void DrawProgress(int done, int total) {
-  constexpr int kWidth = 30;
-  const int filled = total > 0 ? done * kWidth / total : kWidth;
-  std::fprintf(stderr, "\rrendering [%s%s] %d/%d frames",
-               std::string(static_cast<size_t>(filled), '#').c_str(),
-               std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), done, total);
-  if (done == total) std::fprintf(stderr, "\r%*s\r", kWidth + 40, "");
-  std::fflush(stderr);
 }
 
 int RunRender(const RenderArgs& args) {
@@ -144,12 +134,9 @@ int RunRender(const RenderArgs& args) {
   };
 
   // One camera for the whole clip, framed on everything the robot reaches.
-  Eigen::AlignedBox3d bounds;
-  for (int k = 0; k < num_frames; k += std::max(1, num_frames / 40)) {
-    bounds.extend(sim::VisualBounds(frame_at(k / args.fps).scene));
-  }
-  bounds.extend(sim::VisualBounds(frame_at(duration_s).scene));
-  const sim::Camera camera = sim::PresetCamera(preset, bounds, static_cast<double>(width) / height);
+  const sim::Camera camera = FramedCamera(
+      preset, [&](double t_s) { return frame_at(t_s).scene; }, num_frames, args.fps, duration_s,
+      static_cast<double>(width) / height);
 
   sim::RenderOptions render_options;
   render_options.width = width;
@@ -174,11 +161,12 @@ int RunRender(const RenderArgs& args) {
   video.preset = args.preset;
   if (speech) video.audio = sim::AudioClip{speech->sample_rate_hz, speech->samples};
   sim::VideoWriter writer(args.output, video);
-  const bool show_progress = !args.no_progress && ::isatty(STDERR_FILENO) != 0;
-  if (show_progress) DrawProgress(0, num_frames);
+  ProgressBar progress("rendering", "frames", !args.no_progress && StderrIsTerminal());
+  progress.Update(0, num_frames);
   const sim::RenderVideoStats stats = sim::RenderVideo(
       [&](int, double t_s) { return frame_at(t_s); }, num_frames, camera, &renderer, &writer,
-      show_progress ? sim::FrameProgress(DrawProgress) : sim::FrameProgress());
+      [&](int done, int total) { progress.Update(done, total); });
+  progress.Finish();
   std::printf("%s: %d frames at %g fps (%.2f s), %dx%d, camera %s%s -> %s\n", args.motion.c_str(),
               stats.frames, args.fps, stats.frames / args.fps, width, height, args.camera.c_str(),
               speech

@@ -37,7 +37,7 @@ rehearse_add_test_dir(core/behaviour unit rehearse_core)
 rehearse_add_test_dir(sim/render render rehearse_sim)
 rehearse_add_test_dir(sim/video render rehearse_sim)
 rehearse_add_test_dir(sim/speech render rehearse_sim)
-rehearse_add_test_dir(apps unit rehearse_core nlohmann_json::nlohmann_json)
+rehearse_add_test_dir(apps unit rehearse_core rehearse_sim nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(${REHEARSE_LAST_TEST_TARGET} rehearse)
 
