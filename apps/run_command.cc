@@ -562,6 +562,8 @@ int RunScenario(const RunArgs& args) {
         }
       }
       if (head != nullptr && neck_link >= 0) {
+        // The bionic head replaces the humanoid's own head on its neck.
+        robot.hidden_links = {body->link(neck_link).name};
         X_world_head = core::ForwardKinematics(*body, pose.X_world_root,
                                                pose.q)[static_cast<size_t>(neck_link)];
       }

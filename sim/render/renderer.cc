@@ -310,8 +310,10 @@ struct Renderer::Impl {
     const Eigen::Vector4f tint(0.90f, 0.10f, 0.08f, 1.0f);
     for (const SceneRobot& robot : scene) {
       const std::vector<int> tinted = TintedLinkIndices(robot);
+      const std::vector<int> hidden = HiddenLinkIndices(robot);
       core::ForwardKinematics(*robot.model, robot.X_world_root, robot.q, &X_world_link);
       for (size_t l = 0; l < X_world_link.size(); ++l) {
+        if (std::find(hidden.begin(), hidden.end(), static_cast<int>(l)) != hidden.end()) continue;
         const bool is_tinted =
             std::find(tinted.begin(), tinted.end(), static_cast<int>(l)) != tinted.end();
         for (const core::Geometry& shape : robot.model->links()[l].visuals) {

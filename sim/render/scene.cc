@@ -1,5 +1,6 @@
 #include "sim/render/scene.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/robot/kinematics.h"
@@ -17,15 +18,31 @@ void CheckRobot(const SceneRobot& robot) {
   }
 }
 
+std::vector<int> LinkIndices(const SceneRobot& robot, const std::vector<std::string>& names,
+                             const char* what) {
+  CheckRobot(robot);
+  std::vector<int> links;
+  for (const std::string& name : names) {
+    const int link = robot.model->FindLink(name);
+    if (link < 0) {
+      throw std::invalid_argument(std::string(what) + " link '" + name +
+                                  "' is not a link of robot '" + robot.model->name() + "'");
+    }
+    links.push_back(link);
+  }
+  return links;
+}
+
 }  // namespace
 
 Eigen::AlignedBox3d VisualBounds(const std::vector<SceneRobot>& scene) {
   Eigen::AlignedBox3d bounds;
   std::vector<Eigen::Isometry3d> X_world_link;
   for (const SceneRobot& robot : scene) {
-    CheckRobot(robot);
+    const std::vector<int> hidden = HiddenLinkIndices(robot);
     core::ForwardKinematics(*robot.model, robot.X_world_root, robot.q, &X_world_link);
     for (size_t l = 0; l < X_world_link.size(); ++l) {
+      if (std::find(hidden.begin(), hidden.end(), static_cast<int>(l)) != hidden.end()) continue;
       for (const core::Geometry& shape : robot.model->links()[l].visuals) {
         const Eigen::Isometry3d X_world_shape = X_world_link[l] * shape.X_link_shape;
         if (shape.type != core::ShapeType::kMesh) {
@@ -46,17 +63,11 @@ Eigen::AlignedBox3d VisualBounds(const std::vector<SceneRobot>& scene) {
 }
 
 std::vector<int> TintedLinkIndices(const SceneRobot& robot) {
-  CheckRobot(robot);
-  std::vector<int> links;
-  for (const std::string& name : robot.tinted_links) {
-    const int link = robot.model->FindLink(name);
-    if (link < 0) {
-      throw std::invalid_argument("tinted link '" + name + "' is not a link of robot '" +
-                                  robot.model->name() + "'");
-    }
-    links.push_back(link);
-  }
-  return links;
+  return LinkIndices(robot, robot.tinted_links, "tinted");
+}
+
+std::vector<int> HiddenLinkIndices(const SceneRobot& robot) {
+  return LinkIndices(robot, robot.hidden_links, "hidden");
 }
 
 }  // namespace rehearse::sim

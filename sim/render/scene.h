@@ -21,6 +21,9 @@ struct SceneRobot {
   /// Links drawn tinted red in this frame (e.g. those in a violating contact or at a joint
   /// limit); each must name a link of the model.
   std::vector<std::string> tinted_links;
+  /// Links not drawn and left out of VisualBounds (e.g. the humanoid's own head where a
+  /// separate head robot is mounted on its neck); each must name a link of the model.
+  std::vector<std::string> hidden_links;
 };
 
 /// World bounds of the visual geometry of every robot of the scene (meshes through the render
@@ -32,5 +35,9 @@ Eigen::AlignedBox3d VisualBounds(const std::vector<SceneRobot>& scene);
 /// Link indices of `robot.tinted_links` in its model; throws std::invalid_argument naming an
 /// unknown link and the robot.
 std::vector<int> TintedLinkIndices(const SceneRobot& robot);
+
+/// Link indices of `robot.hidden_links` in its model; throws std::invalid_argument naming an
+/// unknown link and the robot.
+std::vector<int> HiddenLinkIndices(const SceneRobot& robot);
 
 }  // namespace rehearse::sim

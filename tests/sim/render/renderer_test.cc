@@ -205,6 +205,25 @@ TEST_F(RendererTest, TintedLinkIsDrawnRed) {
   EXPECT_THROW(renderer_->Render({robot}, camera), std::invalid_argument);
 }
 
+TEST_F(RendererTest, HiddenLinkIsNotDrawn) {
+  SceneRobot robot = KnownPose();
+  const Camera camera = PresetCamera(CameraPreset::kFront, VisualBounds({robot}), 4.0 / 3.0);
+  const Image plain = renderer_->Render({robot}, camera);
+  const Eigen::AlignedBox3d whole = VisualBounds({robot});
+  robot.hidden_links = {"head_pitch_link"};
+  const Image hidden = renderer_->Render({robot}, camera);
+  int changed = 0;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) changed += SamePixel(plain, hidden, x, y) ? 0 : 1;
+  }
+  EXPECT_GT(changed, 100) << "the head covers more pixels than that";
+  EXPECT_LT(VisualBounds({robot}).max().z(), whole.max().z() - 0.05)
+      << "the head's sphere is the top of the robot";
+  robot.hidden_links = {"no_such_link"};
+  EXPECT_THROW(renderer_->Render({robot}, camera), std::invalid_argument);
+  EXPECT_THROW(VisualBounds({robot}), std::invalid_argument);
+}
+
 TEST_F(RendererTest, SeveralRobotsInOneScene) {
   SceneRobot left = KnownPose();
   SceneRobot right = left;
