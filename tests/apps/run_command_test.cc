@@ -15,6 +15,7 @@
 
 #include "core/trajectory/joint_trajectory.h"
 #include "sim/video/media_probe.h"
+#include "sim/video/png.h"
 
 namespace rehearse::apps {
 namespace {
@@ -211,6 +212,52 @@ TEST_F(RunCommandTest, AFailingMotionIsReportedAndSkipped) {
       played.joint_names.begin();
   ASSERT_LT(pitch, played.num_joints());
   EXPECT_LT(played.positions.col(pitch).cwiseAbs().maxCoeff(), 0.05);
+}
+
+// Pixels clearly red (the tint of violating links and the verdict text).
+int RedPixels(const sim::Image& image) {
+  int red = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const auto p = image.Pixel(x, y);
+      red += (p[0] > p[1] + 60 && p[0] > p[2] + 60) ? 1 : 0;
+    }
+  }
+  return red;
+}
+
+TEST_F(RunCommandTest, AFailingMotionRenderedWithViolationsIsTintedWhereItHappens) {
+  WriteText(dir_ / "too_far.csv", "time,head_pitch_joint\n0,0\n0.5,0.6\n1.0,1.2\n1.5,0.6\n2.0,0\n");
+  std::string text = kTinyScenario;
+  text.replace(text.find("{clip: nod}"), 11, "{file: too_far.csv}");
+  text.replace(text.find("resolution: [160, 120]"), 22, "resolution: [320, 240]");
+  const std::string skip_text = text + "on_violation: skip\n";
+  text += "on_violation: render_with_violations\n";
+  WriteText(dir_ / "shown.yaml", text);
+  WriteText(dir_ / "skipped.yaml", skip_text);
+  // The head is past its limit around 1 s into the motion, not at its start.
+  for (const char* t : {"1.1", "0.05"}) {
+    const CommandRun shown =
+        Rehearse("run " + (dir_ / "shown.yaml").string() + " -o " + (dir_ / "shown").string() +
+                 " --no-video --still " + t + " --no-progress");
+    ASSERT_EQ(shown.exit_code, 0) << shown.output;
+    EXPECT_THAT(shown.output, HasSubstr("rendered with its violations shown"));
+    const CommandRun skipped =
+        Rehearse("run " + (dir_ / "skipped.yaml").string() + " -o " + (dir_ / "skipped").string() +
+                 " --no-video --still " + t + " --no-progress");
+    ASSERT_EQ(skipped.exit_code, 0) << skipped.output;
+    const int red_shown = RedPixels(sim::ReadPng((dir_ / "shown" / "still.png").string()));
+    const int red_skipped = RedPixels(sim::ReadPng((dir_ / "skipped" / "still.png").string()));
+    if (std::string(t) == "1.1") {
+      EXPECT_GT(red_shown, red_skipped + 300) << "the head tinted red at " << t << " s";
+    } else {
+      EXPECT_LT(red_shown, red_skipped + 20) << "nothing tinted before the violation";
+    }
+  }
+  const json report = json::parse(ReadAll(dir_ / "shown" / "report.json"));
+  EXPECT_FALSE(report["turns"][0]["verdict"]["passed"]);
+  EXPECT_FALSE(report["turns"][0]["motion_skipped"]);
+  EXPECT_TRUE(report["turns"][0]["rendered_with_violations"]);
 }
 
 TEST_F(RunCommandTest, BackendIsRefusedClearly) {
