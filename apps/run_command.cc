@@ -676,6 +676,20 @@ int RunScenario(const RunArgs& args) {
   const std::string speech_path = (out / "speech.wav").string();
   const std::string report_path = (out / "report.json").string();
   if (played) core::WriteTrajectoryCsv(*played, trajectory_path);
+  // The head's servo track on the timeline clock, neutral outside the face cues.
+  std::string face_path;
+  if (head != nullptr) {
+    face_path = (out / "face_trajectory.csv").string();
+    core::JointTrajectory servos;
+    servos.joint_names = head->position_names();
+    const int frames = static_cast<int>(std::floor(timeline.duration_s * scenario.control_hz)) + 1;
+    servos.positions.resize(frames, static_cast<Eigen::Index>(servos.joint_names.size()));
+    for (int f = 0; f < frames; ++f) {
+      servos.times_s.push_back(f / scenario.control_hz);
+      servos.positions.row(f) = face.At(servos.times_s.back()).transpose();
+    }
+    core::WriteTrajectoryCsv(servos, face_path);
+  }
   sim::WriteWav(speech_path, audio.samples, audio.sample_rate_hz);
 
   json turns = json::array();
@@ -739,6 +753,7 @@ int RunScenario(const RunArgs& args) {
        {{"video", args.no_video ? "" : video_path},
         {"trajectory", played ? trajectory_path : ""},
         {"speech", speech_path},
+        {"face_trajectory", face_path},
         {"still", still_path}}}};
   timings["write_s"] = SecondsSince(t0);
   timings["total_s"] = SecondsSince(run_start);

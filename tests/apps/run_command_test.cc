@@ -260,6 +260,33 @@ TEST_F(RunCommandTest, AFailingMotionRenderedWithViolationsIsTintedWhereItHappen
   EXPECT_TRUE(report["turns"][0]["rendered_with_violations"]);
 }
 
+TEST_F(RunCommandTest, MapsTheFaceOntoTheHeadMountedOnTheHumanoid) {
+  fs::copy_file(
+      fs::path(REHEARSE_ASSET_DIR).parent_path() / "scenarios" / "data" / "consoling_face.csv",
+      dir_ / "face.csv");
+  std::string text = kTinyScenario;
+  text.replace(text.find("robots: [humanoid58]"), 20, "robots: [humanoid58, bionic_head25]");
+  text += "    face: {blendshapes: face.csv}\n";
+  WriteText(dir_ / "face.yaml", text);
+  const fs::path out = dir_ / "out";
+  const CommandRun run = Rehearse("run " + (dir_ / "face.yaml").string() + " -o " + out.string() +
+                                  " --no-video --still 1.0 --no-progress");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const json report = json::parse(ReadAll(out / "report.json"));
+  ASSERT_EQ(report["face"].size(), 1u);
+  EXPECT_EQ(report["face"][0]["frames"], 241) << "8 s of Live Link Face at 30 frames/s";
+  EXPECT_NEAR(report["face"][0]["duration_s"].get<double>(), 8.0, 1e-6);
+  const core::JointTrajectory face =
+      core::ReadTrajectoryCsv((out / "face_trajectory.csv").string());
+  EXPECT_EQ(face.num_joints(), 25) << "the bionic head's servos";
+  double range = 0.0;
+  for (int j = 0; j < face.num_joints(); ++j) {
+    range = std::max(range, face.positions.col(j).maxCoeff() - face.positions.col(j).minCoeff());
+  }
+  EXPECT_GT(range, 0.05) << "the face moves during the answer";
+  EXPECT_EQ(sim::ReadPng((out / "still.png").string()).width, 160);
+}
+
 TEST_F(RunCommandTest, BackendIsRefusedClearly) {
   WriteText(dir_ / "tiny.yaml", kTinyScenario);
   const CommandRun run = Rehearse("run " + (dir_ / "tiny.yaml").string() + " -o " +
