@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "apps/robot_options.h"
+#include "core/face/servo_spec.h"
 #include "hardware/emulators/face_board_emulator.h"
 #include "hardware/face_board/servo_table.h"
 
@@ -33,9 +34,15 @@ void InstallStopHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+std::string BionicHeadFile(const char* name) {
+  return std::string(REHEARSE_ASSET_DIR) + "/robots/bionic_head25/" + name;
+}
+
 struct FaceArgs {
   bool pty = false;
-  std::string servos;
+  std::string servos = BionicHeadFile("servos.yaml");
+  std::string robot = BionicHeadFile("bionic_head25.urdf");
+  RobotFlags robot_flags;
   int baud = 115200;
   int watchdog_ms = FACE_DEFAULT_WATCHDOG_MS;
   int telemetry_ms = FACE_DEFAULT_TELEMETRY_MS;
@@ -68,7 +75,12 @@ std::string FaultText(const FaceArgs& a) {
 
 int RunEmulateFace(const FaceArgs& args) {
   hardware::FaceEmulatorOptions options;
-  if (!args.servos.empty()) options.servos = hardware::LoadFaceServos(args.servos);
+  // The head model tells prismatic servos (m on the wire) from revolute ones and bounds the
+  // ranges; with --robot "" the spec is read alone.
+  std::shared_ptr<const core::RobotModel> head;
+  if (!args.robot.empty()) head = args.robot_flags.Load(args.robot).model;
+  const core::RobotModel* model = head.get();
+  options.servos = hardware::FaceServosFromSpec(core::LoadServoSpec(args.servos, model), model);
   options.baud = args.baud;
   options.watchdog_ms = args.watchdog_ms;
   options.telemetry_period_ms = args.telemetry_ms;
@@ -85,7 +97,7 @@ int RunEmulateFace(const FaceArgs& args) {
   std::printf(
       "face board emulator: %zu servos (%s), %s, watchdog %d ms, telemetry every %d ms; "
       "faults:%s. Open it as serial:%s; Ctrl-C stops.\n",
-      options.servos.size(), args.servos.empty() ? "default table" : args.servos.c_str(),
+      options.servos.size(), args.servos.c_str(),
       args.baud > 0 ? (std::to_string(args.baud) + " baud on the emulated wire").c_str()
                     : "wire speed not emulated",
       args.watchdog_ms, args.telemetry_ms, FaultText(args).c_str(), emulator.pty_path().c_str());
@@ -134,9 +146,16 @@ void AddEmulateFace(CLI::App& emulate) {
       "with optional fault injection on the emulated wire");
   command->add_flag("--pty", args->pty, "Serve on a new pseudo-terminal; its path is printed")
       ->required();
-  command->add_option("--servos", args->servos,
-                      "Servo table YAML (servos: [{id, joint, range, neutral, direction, "
-                      "pwm_us}]); default: 25 channels of ±0.785 rad, 1000..2000 us");
+  command
+      ->add_option("--servos", args->servos,
+                   "Servo spec YAML (servos: [{id, joint, range, neutral, direction, pwm_us}], "
+                   "as rehearse face reads it)")
+      ->default_str(args->servos);
+  command
+      ->add_option("--robot", args->robot,
+                   "Head URDF the servo spec is checked against (\"\": the spec alone)")
+      ->default_str(args->robot);
+  args->robot_flags.Add(command);
   command->add_option("--baud", args->baud, "Emulated line speed, 8N1 (0: not emulated)")
       ->default_val(115200)
       ->check(CLI::NonNegativeNumber);

@@ -1,11 +1,15 @@
 // `rehearse play`: the safety gate, then the motion through the governor to a backend.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,11 +19,21 @@
 #include "core/backend/echo_backend.h"
 #include "core/backend/governor.h"
 #include "core/backend/player.h"
+#include "core/face/blendshape_track.h"
+#include "core/face/blendshapes.h"
+#include "core/face/face_solver.h"
+#include "core/face/motion_templates.h"
+#include "core/face/servo_map.h"
+#include "core/face/servo_spec.h"
 #include "core/safety/gate.h"
 #include "core/safety/safety_config.h"
 #include "core/trajectory/joint_trajectory.h"
+#include "hardware/face_board/serial_face_backend.h"
+#include "hardware/face_board/servo_table.h"
 #include "hardware/joint_controller/control_loop.h"
 #include "hardware/joint_controller/udp_joint_backend.h"
+#include "hardware/maestro/maestro_backend.h"
+#include "hardware/serial/serial_uri.h"
 #include "sim/checks.h"
 #include "sim/sim_backend.h"
 
@@ -56,9 +70,11 @@ class StopSignals {
 struct PlayArgs {
   std::string motion;
   std::string backend;
-  std::string robot = DefaultRobotPath();
+  std::string robot;
   RobotFlags robot_flags;
-  double rate_hz = 500.0;
+  std::string servos;
+  std::string templates;
+  double rate_hz = 0.0;
   bool realtime = false;
   bool dry_run = false;
   bool force = false;
@@ -72,7 +88,7 @@ struct PlayArgs {
 };
 
 // The backend named by --backend, or an error for one this build does not have.
-enum class BackendKind { kSim, kUdp };
+enum class BackendKind { kSim, kUdp, kSerial, kMaestro };
 
 BackendKind ParseBackend(const std::string& spec) {
   if (spec == "sim") return BackendKind::kSim;
@@ -80,12 +96,97 @@ BackendKind ParseBackend(const std::string& spec) {
     (void)hardware::ParseUdpUrl(spec);  // throws with the reason
     return BackendKind::kUdp;
   }
-  if (spec.rfind("serial:", 0) == 0 || spec.rfind("maestro:", 0) == 0) {
-    throw std::invalid_argument("--backend '" + spec +
-                                "': the face-board backends (serial:, maestro:) are not "
-                                "available in this build yet");
+  if (spec.rfind("serial:", 0) == 0) {
+    (void)hardware::ParseSerialUri(spec, "serial");
+    return BackendKind::kSerial;
   }
-  throw std::invalid_argument("--backend: expected sim or udp://HOST:PORT, found '" + spec + "'");
+  if (spec.rfind("maestro:", 0) == 0) {
+    (void)hardware::ParseSerialUri(spec, "maestro");
+    return BackendKind::kMaestro;
+  }
+  throw std::invalid_argument(
+      "--backend: expected sim, udp://HOST:PORT, serial:PATH[?baud=N] or maestro:PATH[?baud=N], "
+      "found '" +
+      spec + "'");
+}
+
+bool IsFaceBoard(BackendKind kind) {
+  return kind == BackendKind::kSerial || kind == BackendKind::kMaestro;
+}
+
+std::string BionicHeadPath() {
+  return std::string(REHEARSE_ASSET_DIR) + "/robots/bionic_head25/bionic_head25.urdf";
+}
+
+std::string Beside(const std::string& urdf, const char* name) {
+  return (std::filesystem::path(urdf).parent_path() / name).string();
+}
+
+// The convention of ROS/Gazebo URDFs: a root link named `world` fixes the robot in place.
+bool IsFixedBase(const core::RobotModel& model) { return model.links().front().name == "world"; }
+
+bool IsFloatingBaseCheck(const std::string& name) {
+  return name == "ground" || name == "balance" || name == "physics_replay";
+}
+
+std::string Lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+// A blendshape CSV (Live Link Face or plain): its header names ARKit blendshapes. Anything
+// else is read as a joint trajectory (whose reader names what it expected).
+bool IsBlendshapeCsv(const std::string& path) {
+  if (Lower(std::filesystem::path(path).extension().string()) != ".csv") return false;
+  std::ifstream in(path);
+  std::string header;
+  if (!in || !std::getline(in, header)) return false;
+  std::string cell;
+  for (size_t start = 0; start <= header.size();) {
+    size_t end = header.find(',', start);
+    if (end == std::string::npos) end = header.size();
+    cell = header.substr(start, end - start);
+    while (!cell.empty() && std::isspace(static_cast<unsigned char>(cell.back()))) cell.pop_back();
+    const std::string name = Lower(cell);
+    if (name == "blendshapecount") return true;
+    for (std::string_view arkit : core::kArkitNames) {
+      if (name == Lower(std::string(arkit))) return true;
+    }
+    start = end + 1;
+  }
+  return false;
+}
+
+// True when every joint of the trajectory is a servo joint of the bionic head's spec.
+bool NamesHeadServos(const core::JointTrajectory& trajectory) {
+  const core::ServoSpec spec = core::LoadServoSpec(Beside(BionicHeadPath(), "servos.yaml"));
+  if (trajectory.joint_names.empty()) return false;
+  for (const std::string& joint : trajectory.joint_names) {
+    if (spec.FindJoint(joint) < 0) return false;
+  }
+  return true;
+}
+
+// A blendshape track mapped to the head's servos through core/face, as `rehearse face` does.
+core::JointTrajectory MapBlendshapes(const std::string& path, const core::RobotModel& model,
+                                     const core::ServoSpec& spec, const std::string& templates) {
+  const core::MotionTemplates motion_templates = core::LoadMotionTemplates(templates, spec);
+  const core::BlendshapeTrack track = core::ReadBlendshapes(path);
+  const core::ServoMap map = core::FitServoMap(spec, motion_templates);
+  core::FaceSolverOptions options;
+  const core::SafetyConfig safety;
+  for (const core::Servo& servo : spec.servos) {
+    const core::Joint& joint = model.joint(model.FindJoint(servo.joint));
+    options.velocity_limits.push_back(joint.velocity_limit);
+    options.acceleration_limits.push_back(joint.type == core::JointType::kPrismatic
+                                              ? safety.joint_acceleration.default_limit_m_s2
+                                              : safety.joint_acceleration.default_limit_rad_s2);
+  }
+  const core::FaceMapResult result = core::MapFaceTrack(map, track, options);
+  std::printf("face input %s: %d blendshape frames mapped to %d servos\n", path.c_str(),
+              track.num_frames(), spec.size());
+  return result.servos;
 }
 
 std::string FirstViolation(const core::Verdict& verdict) {
@@ -115,8 +216,14 @@ std::string_view PhaseName(core::PlayerPhase phase) {
 }
 
 // Device-side faults seen so far: failed reads and writes, fault reports, link losses.
-int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend* udp) {
+int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend* udp,
+                   const hardware::SerialFaceBackend* face) {
   int64_t faults = g.read_failures + g.write_failures + g.fault_reads;
+  if (face != nullptr) {
+    const hardware::FaceLinkCounters c = face->counters();
+    faults += static_cast<int64_t>(c.crc_errors + c.framing_errors + c.telemetry_timeouts +
+                                   c.write_timeouts);
+  }
   if (udp != nullptr) {
     const hardware::UdpLinkStats& link = udp->link_stats();
     faults += link.missing_replies + link.reordered_replies + link.bad_packets;
@@ -135,7 +242,19 @@ int RunPlay(const PlayArgs& args) {
   }
   core::SafetyConfig config;
   if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
-  const core::LoadedRobot loaded = args.robot_flags.Load(args.robot);
+
+  // The input: a blendshape CSV (mapped to the head's servos first) or a joint trajectory. A
+  // face input (blendshapes, or a trajectory of the head's servo joints) and the face-board
+  // backends default to the bionic head.
+  const bool blendshapes = IsBlendshapeCsv(args.motion);
+  std::optional<core::JointTrajectory> read_trajectory;
+  if (!blendshapes) read_trajectory = core::ReadTrajectory(args.motion);
+  std::string robot_path = args.robot;
+  if (robot_path.empty()) {
+    const bool face = blendshapes || IsFaceBoard(kind) || NamesHeadServos(*read_trajectory);
+    robot_path = face ? BionicHeadPath() : DefaultRobotPath();
+  }
+  const core::LoadedRobot loaded = args.robot_flags.Load(robot_path);
   const core::RobotModel& model = *loaded.model;
   try {
     sim::ValidateSafetyConfig(config, model);
@@ -143,13 +262,38 @@ int RunPlay(const PlayArgs& args) {
     throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
                              e.what());
   }
-  const core::JointTrajectory trajectory = core::ReadTrajectory(args.motion);
+  const bool uses_spec = blendshapes || IsFaceBoard(kind);
+  std::optional<core::ServoSpec> spec;
+  if (uses_spec) {
+    spec = core::LoadServoSpec(
+        args.servos.empty() ? Beside(robot_path, "servos.yaml") : args.servos, &model);
+  }
+  const core::JointTrajectory trajectory =
+      blendshapes ? MapBlendshapes(args.motion, model, *spec,
+                                   args.templates.empty() ? Beside(robot_path, "templates.yaml")
+                                                          : args.templates)
+                  : *read_trajectory;
   core::BindOptions bind;
   bind.ignore_unknown_joints = args.ignore_unknown_joints;
   const core::BoundTrajectory bound = core::BindTrajectory(trajectory, model, bind);
+  const double rate_hz = args.rate_hz > 0 ? args.rate_hz : IsFaceBoard(kind) ? 100.0 : 500.0;
 
-  // 1. The safety gate.
-  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), args.checks));
+  // 1. The safety gate (a fixed-base robot: the joint and self-collision checks, as validate).
+  std::vector<std::string> check_names = args.checks;
+  if (IsFixedBase(model)) {
+    for (const std::string& name : check_names) {
+      if (IsFloatingBaseCheck(name)) {
+        throw std::runtime_error("--checks: '" + name + "' does not apply to fixed-base robot '" +
+                                 model.name() + "' (root link 'world')");
+      }
+    }
+    if (check_names.empty()) {
+      for (const std::string& name : sim::AllCheckNames()) {
+        if (!IsFloatingBaseCheck(name)) check_names.push_back(name);
+      }
+    }
+  }
+  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), check_names));
   std::printf("robot %s (%d DoF), motion %s: %d frames, %.2f s\n", model.name().c_str(),
               model.num_positions(), args.motion.c_str(), bound.num_frames(),
               trajectory.duration_s());
@@ -162,37 +306,74 @@ int RunPlay(const PlayArgs& args) {
   }
   std::fflush(stdout);
 
-  // 2. Backend, governor and player.
-  const std::vector<std::string> joints = model.position_names();
+  // 2. Backend, governor and player. A face board plays the servo joints of the spec (in
+  // channel order), within the servo ranges.
+  std::vector<std::string> joints = model.position_names();
+  std::vector<hardware::FaceServo> servos;
+  if (IsFaceBoard(kind)) {
+    servos = hardware::FaceServosFromSpec(*spec, &model);
+    joints = hardware::ServoJointNames(servos);
+  }
+  Eigen::MatrixXd q(bound.num_frames(), static_cast<Eigen::Index>(joints.size()));
+  Eigen::VectorXd start_pose(static_cast<Eigen::Index>(joints.size()));
+  const std::vector<std::string> positions = model.position_names();
+  const Eigen::VectorXd defaults = model.default_positions();
+  for (size_t j = 0; j < joints.size(); ++j) {
+    const auto it = std::find(positions.begin(), positions.end(), joints[j]);
+    if (it == positions.end()) {
+      throw std::runtime_error(robot_path + ": servo joint '" + joints[j] +
+                               "' is not a moving joint of the robot");
+    }
+    const auto column = static_cast<Eigen::Index>(it - positions.begin());
+    q.col(static_cast<Eigen::Index>(j)) = bound.q.col(column);
+    start_pose[static_cast<Eigen::Index>(j)] =
+        servos.empty() ? defaults[column] : servos[j].neutral;
+  }
   std::unique_ptr<core::Backend> backend;
   hardware::UdpJointBackend* udp = nullptr;
-  const bool realtime = args.realtime || (kind == BackendKind::kUdp && !args.dry_run);
+  hardware::SerialFaceBackend* face = nullptr;
+  const bool realtime = args.realtime || (kind != BackendKind::kSim && !args.dry_run);
   if (args.dry_run) {
-    backend = std::make_unique<core::EchoBackend>(joints, model.default_positions());
+    backend = std::make_unique<core::EchoBackend>(joints, start_pose);
   } else if (kind == BackendKind::kSim) {
     sim::SimJointDeviceOptions sim_options;
-    sim_options.dt_s = 1.0 / args.rate_hz / 2.0;
+    sim_options.dt_s = 1.0 / rate_hz / 2.0;
     backend = std::make_unique<sim::SimBackend>(model, joints, sim_options);
+  } else if (kind == BackendKind::kSerial) {
+    auto serial = std::make_unique<hardware::SerialFaceBackend>(args.backend, servos);
+    face = serial.get();
+    backend = std::move(serial);
+  } else if (kind == BackendKind::kMaestro) {
+    backend = std::make_unique<hardware::MaestroBackend>(args.backend, servos);
   } else {
     auto udp_backend = std::make_unique<hardware::UdpJointBackend>(args.backend, joints);
     udp = udp_backend.get();
     backend = std::move(udp_backend);
   }
   core::GovernorOptions governor_options;
-  governor_options.period_s = 1.0 / args.rate_hz;
+  governor_options.period_s = 1.0 / rate_hz;
   governor_options.position_margin = args.margin_rad;
   governor_options.watchdog_timeout_s = args.watchdog_ms / 1000.0;
-  core::Governor governor(*backend, core::JointLimitsFromModel(model, joints, config),
-                          governor_options);
-  core::Player player(bound.times_s, bound.q, governor,
-                      {.rate_hz = args.rate_hz, .hold_s = args.hold_s});
+  core::JointLimits limits = core::JointLimitsFromModel(model, joints, config);
+  for (size_t j = 0; j < servos.size(); ++j) {
+    limits.lower[static_cast<Eigen::Index>(j)] = servos[j].lower;
+    limits.upper[static_cast<Eigen::Index>(j)] = servos[j].upper;
+  }
+  if (!servos.empty()) {
+    // The brows travel a few millimetres: the margin may not exceed a quarter of any range.
+    double narrowest = 1e9;
+    for (const hardware::FaceServo& s : servos) narrowest = std::min(narrowest, s.upper - s.lower);
+    governor_options.position_margin = std::min(args.margin_rad, 0.25 * narrowest);
+  }
+  core::Governor governor(*backend, limits, governor_options);
+  core::Player player(bound.times_s, q, governor, {.rate_hz = rate_hz, .hold_s = args.hold_s});
   if (governor.Admit(verdict.passed, args.force) != core::BackendStatus::kOk) {
     std::printf("refused: the motion failed the safety gate (--force plays it anyway)\n");
     return 1;
   }
   if (!verdict.passed) std::printf("warning: playing a motion that failed the gate (--force)\n");
   std::printf("playing on %s%s at %.0f Hz%s\n", args.dry_run ? "a dry run of " : "",
-              args.backend.c_str(), args.rate_hz,
+              args.backend.c_str(), rate_hz,
               realtime ? " in real time" : " (faster than real time)");
   std::fflush(stdout);
 
@@ -204,7 +385,7 @@ int RunPlay(const PlayArgs& args) {
                              (governor.last_error().empty() ? "" : ": " + governor.last_error()));
   }
   const bool show_progress = !args.no_progress && ::isatty(STDERR_FILENO) != 0;
-  const auto progress_every = static_cast<int64_t>(std::max(1.0, args.rate_hz / 10.0));
+  const auto progress_every = static_cast<int64_t>(std::max(1.0, rate_hz / 10.0));
   hardware::ControlLoopHooks hooks;
   hooks.stop_requested = [] { return g_stop_signal != 0; };
   hooks.on_cycle = [&](const core::Player& p, const core::Governor& g) {
@@ -218,7 +399,7 @@ int RunPlay(const PlayArgs& args) {
                  p.duration_s(), std::string(PhaseName(p.phase())).c_str(),
                  static_cast<long long>(g.stats().commands_sent),
                  static_cast<long long>(p.timing().late_cycles),
-                 static_cast<long long>(FaultCount(g.stats(), udp)));
+                 static_cast<long long>(FaultCount(g.stats(), udp, face)));
     std::fflush(stderr);
   };
   hardware::ControlLoopOptions loop;
@@ -240,11 +421,11 @@ int RunPlay(const PlayArgs& args) {
               static_cast<long long>(stats.write_failures));
   std::printf("late cycles    %lld of %lld (period > %.1f ms)\n",
               static_cast<long long>(timing.late_cycles), static_cast<long long>(timing.cycles),
-              1.5e3 / args.rate_hz);
+              1.5e3 / rate_hz);
   std::printf("max jitter     %.3f ms (rms %.3f ms)\n", timing.max_jitter_s * 1e3,
               timing.rms_jitter_s() * 1e3);
   std::printf("faults         %lld (read failures %lld, stale reads %lld, device faults %lld)\n",
-              static_cast<long long>(FaultCount(stats, udp)),
+              static_cast<long long>(FaultCount(stats, udp, face)),
               static_cast<long long>(stats.read_failures),
               static_cast<long long>(stats.stale_reads), static_cast<long long>(stats.fault_reads));
   if (udp != nullptr) {
@@ -255,6 +436,22 @@ int RunPlay(const PlayArgs& args) {
         static_cast<long long>(link.replies), static_cast<long long>(link.missing_replies),
         static_cast<long long>(link.late_replies), static_cast<long long>(link.reordered_replies),
         static_cast<long long>(link.bad_packets), link.max_round_trip_s * 1e3);
+  }
+  if (face != nullptr) {
+    const hardware::FaceLinkCounters c = face->counters();
+    std::printf(
+        "face link      %llu telemetry, %llu CRC errors, %llu framing errors, %llu resyncs "
+        "(%llu bytes skipped), %llu board frames lost, %llu telemetry timeouts, %llu write "
+        "timeouts, %lld clamped by the board\n",
+        static_cast<unsigned long long>(c.telemetry_received),
+        static_cast<unsigned long long>(c.crc_errors),
+        static_cast<unsigned long long>(c.framing_errors),
+        static_cast<unsigned long long>(c.resyncs),
+        static_cast<unsigned long long>(c.discarded_bytes),
+        static_cast<unsigned long long>(c.board_frames_lost),
+        static_cast<unsigned long long>(c.telemetry_timeouts),
+        static_cast<unsigned long long>(c.write_timeouts),
+        static_cast<long long>(face->clamped_reports()));
   }
   std::printf("limited        %lld position clamps, %lld speed-limited, %lld accel-limited\n",
               static_cast<long long>(stats.position_clamps),
@@ -282,12 +479,30 @@ void AddPlayCommand(CLI::App& app) {
       "(limits with margin, speed and acceleration limits, ramp-in, safe stop on Ctrl-C, "
       "watchdog and device faults). Exit code 0: played to the end; 1: refused by the gate or "
       "ended by a safe stop; 2: bad input, or the device could not be started.");
-  command->add_option("MOTION", args->motion, "Joint trajectory (.csv or .json)")->required();
-  command->add_option("--backend", args->backend, "sim or udp://HOST:PORT")->required();
-  command->add_option("--robot", args->robot, "Robot URDF")->default_str(args->robot);
+  command
+      ->add_option("MOTION", args->motion,
+                   "Joint trajectory (.csv or .json; for the face: a servo trajectory as "
+                   "rehearse face -o writes), or a blendshape CSV (Live Link Face or plain; "
+                   "mapped to the head's servos first)")
+      ->required();
+  command
+      ->add_option("--backend", args->backend,
+                   "sim, udp://HOST:PORT, serial:PATH[?baud=N] (the face board) or "
+                   "maestro:PATH[?baud=N] (a Pololu Maestro)")
+      ->required();
+  command->add_option("--robot", args->robot,
+                      "Robot URDF (default: the bionic head for a face input or a face-board "
+                      "backend, else the humanoid)");
   args->robot_flags.Add(command);
-  command->add_option("--rate", args->rate_hz, "Control rate (Hz)")
-      ->default_val(args->rate_hz)
+  command->add_option("--servos", args->servos,
+                      "Servo spec YAML for face inputs and face boards (default: servos.yaml "
+                      "beside the URDF)");
+  command->add_option("--templates", args->templates,
+                      "Motion templates YAML for blendshape inputs (default: templates.yaml "
+                      "beside the URDF)");
+  command
+      ->add_option("--rate", args->rate_hz,
+                   "Control rate (Hz; default 500, 100 on serial: and maestro: backends)")
       ->check(CLI::Range(1.0, 2000.0));
   command->add_flag("--realtime", args->realtime,
                     "Pace the sim in real time (udp:// backends always run in real time)");

@@ -1,13 +1,10 @@
 #include "hardware/face_board/servo_table.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
-#include <tuple>
 
 namespace rehearse::hardware {
 namespace {
@@ -16,30 +13,6 @@ std::string Num(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%g", v);
   return buffer;
-}
-
-std::string Where(const std::string& path, const YAML::Node& node, const std::string& key) {
-  const YAML::Mark mark = node.Mark();
-  return path + ":" + (mark.line >= 0 ? std::to_string(mark.line + 1) : std::string("?")) + ": " +
-         key;
-}
-
-double Number(const std::string& path, const YAML::Node& node, const std::string& key) {
-  double v = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-    throw std::runtime_error(Where(path, node, key) + ": expected a finite number, found '" +
-                             (node.IsScalar() ? node.Scalar() : std::string("a list or map")) +
-                             "'");
-  }
-  return v;
-}
-
-std::pair<double, double> Pair(const std::string& path, const YAML::Node& node,
-                               const std::string& key) {
-  if (!node.IsSequence() || node.size() != 2) {
-    throw std::runtime_error(Where(path, node, key) + ": expected a list of two numbers");
-  }
-  return {Number(path, node[0], key + "[0]"), Number(path, node[1], key + "[1]")};
 }
 
 }  // namespace
@@ -128,82 +101,45 @@ std::vector<FaceServo> DefaultFaceServos() {
   return servos;
 }
 
-std::vector<FaceServo> LoadFaceServos(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(path + ": cannot read the servo table");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  const YAML::Node list = root.IsMap() ? root["servos"] : YAML::Node();
-  if (!list || !list.IsSequence() || list.size() == 0) {
-    throw std::runtime_error(path + ": expected a top-level 'servos:' list of servo maps");
-  }
-  if (list.size() > FACE_MAX_SERVOS) {
-    throw std::runtime_error(Where(path, list, "servos") + ": the board has 25 channels, found " +
-                             std::to_string(list.size()) + " servos");
+std::vector<FaceServo> FaceServosFromSpec(const core::ServoSpec& spec,
+                                          const core::RobotModel* model, FaceServoOptions options) {
+  const std::string source = spec.source.empty() ? std::string("servo spec") : spec.source;
+  if (spec.servos.empty() || spec.servos.size() > FACE_MAX_SERVOS) {
+    throw std::runtime_error(source + ": the face board has 1 .. 25 channels, found " +
+                             std::to_string(spec.servos.size()) + " servos");
   }
   std::vector<FaceServo> servos;
-  std::vector<bool> seen(list.size(), false);
-  for (size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node item = list[i];
-    const std::string key = "servos[" + std::to_string(i) + "]";
-    if (!item.IsMap()) throw std::runtime_error(Where(path, item, key) + ": expected a map");
-    for (const auto& entry : item) {
-      const std::string name = entry.first.as<std::string>();
-      static const char* kKnown[] = {"id",        "joint",  "range",     "neutral",
-                                     "direction", "pwm_us", "slew_rad_s"};
-      if (std::find_if(std::begin(kKnown), std::end(kKnown),
-                       [&](const char* k) { return name == k; }) == std::end(kKnown)) {
-        throw std::runtime_error(Where(path, entry.first, key + "." + name) +
-                                 ": unknown key (known: id, joint, range, neutral, direction, "
-                                 "pwm_us, slew_rad_s)");
-      }
-    }
-    for (const char* required : {"id", "joint", "range", "neutral", "direction", "pwm_us"}) {
-      if (!item[required]) {
-        throw std::runtime_error(Where(path, item, key) + ": missing key '" + required + "'");
-      }
-    }
+  for (size_t i = 0; i < spec.servos.size(); ++i) {
+    const core::Servo& in = spec.servos[i];
     FaceServo s;
-    const double id = Number(path, item["id"], key + ".id");
-    if (id != std::floor(id) || id < 0 || id >= static_cast<double>(list.size())) {
-      throw std::runtime_error(Where(path, item["id"], key + ".id") +
-                               ": expected an integer 0 .. " + std::to_string(list.size() - 1) +
-                               " (ids number the channels), found " + Num(id));
+    s.id = in.id;
+    s.joint = in.joint;
+    s.lower = in.lower;
+    s.upper = in.upper;
+    s.neutral = in.neutral;
+    s.direction = in.direction;
+    s.pwm_at_lower_us = in.pwm_lower_us;
+    s.pwm_at_upper_us = in.pwm_upper_us;
+    s.slew_limit = options.slew_rad_s;
+    if (model != nullptr) {
+      const int j = model->FindJoint(in.joint);
+      if (j >= 0 && model->joint(j).type == core::JointType::kPrismatic) {
+        s.counts_per_unit = FACE_COUNTS_PER_M;
+        s.slew_limit = options.slew_m_s;
+      }
     }
-    s.id = static_cast<int>(id);
-    if (seen[static_cast<size_t>(s.id)]) {
-      throw std::runtime_error(Where(path, item["id"], key + ".id") + ": id " +
-                               std::to_string(s.id) + " appears twice");
+    const std::string where = source + ": servos[" + std::to_string(i) + "] (" + in.joint + ")";
+    if (s.id != static_cast<int>(i)) {
+      throw std::runtime_error(where + ": expected id " + std::to_string(i) + ", found " +
+                               std::to_string(s.id));
     }
-    seen[static_cast<size_t>(s.id)] = true;
-    if (!item["joint"].IsScalar() || item["joint"].Scalar().empty()) {
-      throw std::runtime_error(Where(path, item["joint"], key + ".joint") +
-                               ": expected a joint name");
-    }
-    s.joint = item["joint"].Scalar();
-    std::tie(s.lower, s.upper) = Pair(path, item["range"], key + ".range");
-    s.neutral = Number(path, item["neutral"], key + ".neutral");
-    const double direction = Number(path, item["direction"], key + ".direction");
-    s.direction = direction == 1.0 ? 1 : direction == -1.0 ? -1 : 0;
-    if (s.direction == 0) {
-      throw std::runtime_error(Where(path, item["direction"], key + ".direction") +
-                               ": expected 1 or -1, found " + Num(direction));
-    }
-    std::tie(s.pwm_at_lower_us, s.pwm_at_upper_us) = Pair(path, item["pwm_us"], key + ".pwm_us");
-    if (item["slew_rad_s"]) s.slew_limit = Number(path, item["slew_rad_s"], key + ".slew_rad_s");
     try {
-      (void)ToFirmwareServo(s, key);
+      (void)ToFirmwareServo(s, where);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(Where(path, item, "") + e.what());
+      throw std::runtime_error(e.what());
     }
     servos.push_back(s);
   }
-  std::sort(servos.begin(), servos.end(),
-            [](const FaceServo& a, const FaceServo& b) { return a.id < b.id; });
   return servos;
 }
 

@@ -3,12 +3,15 @@
 #include <string>
 #include <vector>
 
+#include "core/face/servo_spec.h"
+#include "core/robot/robot_model.h"
 #include "hardware/face_board/firmware/face_protocol.h"
 
 namespace rehearse::hardware {
 
 /// One servo channel of the face board as the host knows it, in SI units (rad; m for a
-/// prismatic joint). The same fields as assets/robots/bionic_head25/servos.yaml.
+/// prismatic joint): a core::Servo of the head's servo spec with what the wire adds (the fixed
+/// point of its joint type and the board's slew limit). Made by FaceServosFromSpec.
 struct FaceServo {
   int id = 0;                     ///< board channel, 0 .. 24
   std::string joint;              ///< joint of the head model this servo drives
@@ -29,17 +32,26 @@ struct FaceBoardConfig {
   int telemetry_period_ms = FACE_DEFAULT_TELEMETRY_MS;
 };
 
-/// Reads a servo table: `servos: [{id, joint, range: [lo, hi], neutral, direction: ±1,
-/// pwm_us: [at_lo, at_hi]}]`, optional `slew_rad_s` per servo. Ids must be 0 .. N-1 (any order;
-/// returned sorted), N ≤ 25. Throws std::runtime_error naming the file, the line, the key, what
-/// was expected and what was found.
-std::vector<FaceServo> LoadFaceServos(const std::string& path);
+/// Slew limits the board applies (the servo spec does not carry them).
+struct FaceServoOptions {
+  double slew_rad_s = 5.0;  ///< revolute servos (rad/s); 0 = none
+  double slew_m_s = 0.25;   ///< prismatic servos (m/s); 0 = none
+};
+
+/// The board's servo table for a servo spec (core::LoadServoSpec, the one servos.yaml loader):
+/// one FaceServo per spec servo, in id order. With `model`, a servo driving a prismatic joint
+/// gets the 1e-5 m fixed point and `slew_m_s`; without it every servo is revolute. Throws
+/// std::runtime_error naming the spec's file and the servo when the spec does not fit the wire
+/// format (more than 25 servos, a range beyond ±3.2767 rad, narrower than a count, ...).
+std::vector<FaceServo> FaceServosFromSpec(const core::ServoSpec& spec,
+                                          const core::RobotModel* model = nullptr,
+                                          FaceServoOptions options = {});
 
 /// The documented default table until the head's servo spec is given: 25 channels `servo_00` ..
 /// `servo_24`, ±0.785 rad, neutral 0, 1000 .. 2000 µs, direction +1, 5 rad/s.
 std::vector<FaceServo> DefaultFaceServos();
 
-/// Checks a servo as LoadFaceServos does (`where` prefixes the message) and converts it to the
+/// Checks a servo against the wire format (`where` prefixes the message) and converts it to the
 /// firmware's record. Throws std::invalid_argument when a value does not fit the wire format.
 face_servo_config ToFirmwareServo(const FaceServo& servo, const std::string& where = "servo");
 

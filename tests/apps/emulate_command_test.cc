@@ -144,7 +144,7 @@ TEST(EmulateCommand, RefusesBadUsageWithExitCodeTwo) {
     EXPECT_EQ(emulator.Wait(5000), 2) << extra[0];
     if (extra[0] == "--servos") {
       EXPECT_THAT(emulator.output(),
-                  HasSubstr("/nonexistent/servos.yaml: cannot read the servo table"));
+                  HasSubstr("/nonexistent/servos.yaml: cannot open"));
     }
   }
 }

@@ -180,11 +180,12 @@ TEST_F(PlayCommandTest, HelpAndUsageErrors) {
   EXPECT_EQ(Rehearse({"play", Examples() + "/wave.csv"}).exit_code, 2);  // no --backend
   const RunResult bad = Rehearse({"play", Examples() + "/wave.csv", "--backend", "tcp://x:1"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.output, HasSubstr("expected sim or udp://HOST:PORT, found 'tcp://x:1'"));
-  const RunResult serial =
-      Rehearse({"play", Examples() + "/wave.csv", "--backend", "serial:/dev/x"});
-  EXPECT_EQ(serial.exit_code, 2);
-  EXPECT_THAT(serial.output, HasSubstr("not available in this build yet"));
+  EXPECT_THAT(bad.output, HasSubstr("expected sim, udp://HOST:PORT, serial:PATH[?baud=N] or "
+                                    "maestro:PATH[?baud=N], found 'tcp://x:1'"));
+  const RunResult baud =
+      Rehearse({"play", Examples() + "/wave.csv", "--backend", "serial:/dev/x?baud=7"});
+  EXPECT_EQ(baud.exit_code, 2);
+  EXPECT_THAT(baud.output, HasSubstr("serial:/dev/x?baud=7"));
   const RunResult port = Rehearse({"play", Examples() + "/wave.csv", "--backend", "udp://h:99999"});
   EXPECT_EQ(port.exit_code, 2);
   EXPECT_THAT(port.output, HasSubstr("expected a port 0-65535"));
@@ -290,6 +291,100 @@ TEST_F(PlayCommandTest, SigintStopsSafely) {
   EXPECT_EQ(play.Wait(10000), 1);
   EXPECT_THAT(play.output(), HasSubstr("safe stops     1 (requested)"));
   EXPECT_THAT(play.output(), HasSubstr("stopped: "));
+}
+
+// --- Face inputs on the face-board backends -------------------------------------------------
+
+std::string HeadExample() {
+  return std::string(REHEARSE_ASSET_DIR) +
+         "/robots/bionic_head25/examples/talking_livelinkface.csv";
+}
+
+class PlayFaceTest : public PlayCommandTest {
+ protected:
+  // The servo trajectory `rehearse face` writes for the example performance.
+  std::string FaceTrajectory() {
+    const std::string path = (dir_ / "face.csv").string();
+    const RunResult face = Rehearse({"face", HeadExample(), "-o", path});
+    EXPECT_EQ(face.exit_code, 0) << face.output;
+    return path;
+  }
+};
+
+TEST_F(PlayFaceTest, AFaceTrajectoryPlaysThroughTheEmulatedBoardProcess) {
+  const std::string motion = FaceTrajectory();
+  Child emulator({Binary(), "emulate", "face", "--pty"});
+  const std::string pty = emulator.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 10000);
+  ASSERT_FALSE(pty.empty()) << emulator.output();
+  ASSERT_FALSE(emulator.WaitFor(std::regex("Ctrl-C stops"), 5000).empty());
+  const RunResult play =
+      Rehearse({"play", motion, "--backend", "serial:" + pty, "--no-progress", "--hold", "0.2"});
+  EXPECT_EQ(play.exit_code, 0) << play.output;
+  EXPECT_THAT(play.output, HasSubstr("robot bionic_head25 (25 DoF)"));
+  EXPECT_THAT(play.output, HasSubstr("safety gate: pass"));
+  EXPECT_THAT(play.output, HasSubstr("playing on serial:" + pty + " at 100 Hz in real time"));
+  EXPECT_THAT(play.output, HasSubstr("done: 240/240 motion frames"));
+  EXPECT_THAT(play.output, HasSubstr("face link"));
+  EXPECT_THAT(play.output, HasSubstr(" 0 CRC errors"));
+  EXPECT_THAT(play.output, HasSubstr("safe stops     0"));
+  std::smatch sent;
+  ASSERT_TRUE(std::regex_search(play.output, sent, std::regex("frames sent +([0-9]+)")));
+  const long frames = std::stol(sent[1]);
+  EXPECT_GT(frames, 400);  // 4 s at 100 Hz, plus the ramp-in and the hold
+  emulator.Signal(SIGTERM);
+  EXPECT_EQ(emulator.Wait(5000), 0);
+  // The board accepted every SET_TARGETS, plus the CONFIG records and the heartbeats.
+  std::smatch board;
+  ASSERT_TRUE(std::regex_search(emulator.output(), board,
+                                std::regex("host frames ([0-9]+) accepted, 0 CRC errors")))
+      << emulator.output();
+  EXPECT_GE(std::stol(board[1]), frames + 26);
+}
+
+TEST_F(PlayFaceTest, AnUnpluggedBoardEndsInASafeStop) {
+  const std::string motion = FaceTrajectory();
+  Child emulator({Binary(), "emulate", "face", "--pty", "--disconnect-after", "1.0"});
+  const std::string pty = emulator.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 10000);
+  ASSERT_FALSE(pty.empty()) << emulator.output();
+  const RunResult play = Rehearse({"play", motion, "--backend", "serial:" + pty, "--no-progress"});
+  EXPECT_EQ(play.exit_code, 1) << play.output;
+  EXPECT_THAT(play.output, HasSubstr("stopped:"));
+  EXPECT_THAT(play.output, HasSubstr("safe stops     1 (device fault)"));
+  EXPECT_EQ(emulator.Wait(5000), 0);
+}
+
+TEST_F(PlayFaceTest, BlendshapesAreMappedFirstAndADryRunOpensNoDevice) {
+  const RunResult dry = Rehearse({"play", HeadExample(), "--backend", "serial:/nonexistent/ttyACM0",
+                                  "--dry-run", "--no-progress"});
+  EXPECT_EQ(dry.exit_code, 0) << dry.output;
+  EXPECT_THAT(dry.output, HasSubstr("mapped to 25 servos"));
+  EXPECT_THAT(dry.output, HasSubstr("robot bionic_head25"));
+  EXPECT_THAT(dry.output, HasSubstr("safety gate: pass"));
+  EXPECT_THAT(dry.output,
+              HasSubstr("playing on a dry run of serial:/nonexistent/ttyACM0 at 100 Hz"));
+  EXPECT_THAT(dry.output, HasSubstr("done: "));
+  const RunResult maestro_dry =
+      Rehearse({"play", HeadExample(), "--backend", "maestro:/nonexistent/ttyACM0", "--dry-run",
+                "--no-progress"});
+  EXPECT_EQ(maestro_dry.exit_code, 0) << maestro_dry.output;
+}
+
+TEST_F(PlayFaceTest, DeviceErrorsAreClear) {
+  const std::string motion = FaceTrajectory();
+  const RunResult missing =
+      Rehearse({"play", motion, "--backend", "serial:/nonexistent/ttyACM0", "--no-progress"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("cannot start serial:/nonexistent/ttyACM0"));
+  EXPECT_THAT(missing.output, HasSubstr("/nonexistent/ttyACM0"));
+  // The head has 25 servos; the largest Maestro 24 channels.
+  const RunResult maestro =
+      Rehearse({"play", motion, "--backend", "maestro:/nonexistent/ttyACM0", "--no-progress"});
+  EXPECT_EQ(maestro.exit_code, 2);
+  EXPECT_THAT(maestro.output, HasSubstr("at most 24 channels; the servo table has 25 servos"));
+  // A humanoid motion on the face board: its joints are not the head's.
+  const RunResult body =
+      Rehearse({"play", Examples() + "/wave.csv", "--backend", "serial:/nonexistent/ttyACM0"});
+  EXPECT_EQ(body.exit_code, 2);
 }
 
 }  // namespace

@@ -1,0 +1,106 @@
+#include "hardware/maestro/maestro_backend.h"
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <utility>
+
+#include "hardware/face_board/serial_face_backend.h"
+#include "hardware/serial/serial_uri.h"
+
+namespace rehearse::hardware {
+
+MaestroBackend::MaestroBackend(const std::string& uri, std::vector<FaceServo> servos,
+                               int handshake_timeout_ms)
+    : core::Backend(ServoJointNames(servos)),
+      uri_(uri),
+      servos_(std::move(servos)),
+      handshake_timeout_ms_(handshake_timeout_ms) {
+  (void)ParseSerialUri(uri_, "maestro");  // throws with the reason
+  if (servos_.empty() || servos_.size() > static_cast<size_t>(MaestroDriver::kMaxChannels)) {
+    throw std::invalid_argument(
+        uri_ + ": a Maestro has at most " + std::to_string(MaestroDriver::kMaxChannels) +
+        " channels; the servo table has " + std::to_string(servos_.size()) + " servos");
+  }
+  last_command_.resize(static_cast<Eigen::Index>(servos_.size()));
+  for (size_t i = 0; i < servos_.size(); ++i)
+    last_command_[static_cast<Eigen::Index>(i)] = servos_[i].neutral;
+}
+
+MaestroBackend::~MaestroBackend() = default;
+
+core::BackendStatus MaestroBackend::OnConfigure() {
+  try {
+    driver_ = MaestroDriver::Open(uri_, servos_);
+  } catch (const std::exception& e) {
+    SetError(e.what());
+    return core::BackendStatus::kIoError;
+  }
+  uint16_t errors = 0;
+  const IoStatus status = driver_->GetErrors(&errors, handshake_timeout_ms_);
+  if (status != IoStatus::kOk) {
+    SetError(uri_ + ": no answer to Get Errors within " + std::to_string(handshake_timeout_ms_) +
+             " ms (" + IoStatusName(status) +
+             "): is a Maestro on its command port, in USB Dual Port mode?");
+    driver_.reset();
+    return status == IoStatus::kTimeout ? core::BackendStatus::kTimeout
+                                        : core::BackendStatus::kIoError;
+  }
+  if (errors != 0) {
+    char hex[16];
+    std::snprintf(hex, sizeof(hex), "0x%04x", errors);
+    SetError(uri_ + ": the Maestro reports errors " + hex);
+    driver_.reset();
+    return core::BackendStatus::kDeviceFault;
+  }
+  return core::BackendStatus::kOk;
+}
+
+core::BackendStatus MaestroBackend::OnActivate(double /*time_s*/) {
+  for (size_t i = 0; i < servos_.size(); ++i)
+    last_command_[static_cast<Eigen::Index>(i)] = servos_[i].neutral;
+  return core::BackendStatus::kOk;
+}
+
+core::BackendStatus MaestroBackend::OnDeactivate() { return core::BackendStatus::kOk; }
+
+core::BackendStatus MaestroBackend::OnRead(double /*time_s*/, double /*period_s*/,
+                                           core::JointState* state) {
+  if (!driver_) return core::BackendStatus::kNotConfigured;
+  if (driver_->port().disconnected()) {
+    SetError(uri_ + ": the port hung up (" + driver_->port().last_error() + ")");
+    return core::BackendStatus::kDeviceFault;
+  }
+  state->position = last_command_;
+  state->fresh = true;
+  return core::BackendStatus::kOk;
+}
+
+core::BackendStatus MaestroBackend::OnWrite(double /*time_s*/, double /*period_s*/,
+                                            const core::GovernedCommand& command) {
+  if (!driver_) return core::BackendStatus::kNotConfigured;
+  if (driver_->port().disconnected()) {
+    SetError(uri_ + ": the port hung up (" + driver_->port().last_error() + ")");
+    return core::BackendStatus::kDeviceFault;
+  }
+  const Eigen::VectorXd& q = command.position();
+  const IoStatus status =
+      driver_->SetTargets(std::span<const double>(q.data(), static_cast<size_t>(q.size())));
+  switch (status) {
+    case IoStatus::kOk:
+      last_command_ = q;
+      return core::BackendStatus::kOk;
+    case IoStatus::kTimeout:
+      SetError(uri_ + ": the port took no data within the write timeout");
+      return core::BackendStatus::kTimeout;
+    case IoStatus::kDisconnected:
+      SetError(uri_ + ": the port hung up (" + driver_->last_error() + ")");
+      return core::BackendStatus::kDeviceFault;
+    case IoStatus::kError:
+      break;
+  }
+  SetError(driver_->last_error());
+  return core::BackendStatus::kIoError;
+}
+
+}  // namespace rehearse::hardware
