@@ -249,6 +249,10 @@ int RunPlay(const PlayArgs& args) {
   const bool blendshapes = IsBlendshapeCsv(args.motion);
   std::optional<core::JointTrajectory> read_trajectory;
   if (!blendshapes) read_trajectory = core::ReadTrajectory(args.motion);
+  const auto spec_joints_only = [&](const core::JointTrajectory& t, const std::string& urdf) {
+    return args.servos.empty() ? urdf == BionicHeadPath() && NamesHeadServos(t)
+                               : !t.joint_names.empty();
+  };
   std::string robot_path = args.robot;
   if (robot_path.empty()) {
     const bool face = blendshapes || IsFaceBoard(kind) || NamesHeadServos(*read_trajectory);
@@ -262,7 +266,10 @@ int RunPlay(const PlayArgs& args) {
     throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
                              e.what());
   }
-  const bool uses_spec = blendshapes || IsFaceBoard(kind);
+  // A face input on any backend, and every motion on a face board, plays within the servo
+  // ranges of the spec.
+  const bool uses_spec = blendshapes || IsFaceBoard(kind) ||
+                         (read_trajectory && spec_joints_only(*read_trajectory, robot_path));
   std::optional<core::ServoSpec> spec;
   if (uses_spec) {
     spec = core::LoadServoSpec(
@@ -355,14 +362,18 @@ int RunPlay(const PlayArgs& args) {
   governor_options.position_margin = args.margin_rad;
   governor_options.watchdog_timeout_s = args.watchdog_ms / 1000.0;
   core::JointLimits limits = core::JointLimitsFromModel(model, joints, config);
-  for (size_t j = 0; j < servos.size(); ++j) {
-    limits.lower[static_cast<Eigen::Index>(j)] = servos[j].lower;
-    limits.upper[static_cast<Eigen::Index>(j)] = servos[j].upper;
-  }
-  if (!servos.empty()) {
-    // The brows travel a few millimetres: the margin may not exceed a quarter of any range.
+  if (spec) {
+    // The servo ranges (the URDF adds over-travel); the brows travel a few millimetres, so the
+    // margin may not exceed a quarter of any servo's range.
     double narrowest = 1e9;
-    for (const hardware::FaceServo& s : servos) narrowest = std::min(narrowest, s.upper - s.lower);
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const int k = spec->FindJoint(joints[j]);
+      if (k < 0) continue;
+      const core::Servo& servo = spec->servos[static_cast<size_t>(k)];
+      limits.lower[static_cast<Eigen::Index>(j)] = servo.lower;
+      limits.upper[static_cast<Eigen::Index>(j)] = servo.upper;
+      narrowest = std::min(narrowest, servo.upper - servo.lower);
+    }
     governor_options.position_margin = std::min(args.margin_rad, 0.25 * narrowest);
   }
   core::Governor governor(*backend, limits, governor_options);

@@ -369,6 +369,21 @@ TEST_F(PlayFaceTest, BlendshapesAreMappedFirstAndADryRunOpensNoDevice) {
   EXPECT_EQ(maestro_dry.exit_code, 0) << maestro_dry.output;
 }
 
+TEST_F(PlayFaceTest, AFaceInputPlaysOnTheSimulatedHead) {
+  const RunResult sim =
+      Rehearse({"play", FaceTrajectory(), "--backend", "sim", "--no-progress", "--hold", "0.1"});
+  EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_THAT(sim.output, HasSubstr("robot bionic_head25 (25 DoF)"));
+  EXPECT_THAT(sim.output, HasSubstr("safety gate: pass (4 checks"));  // the fixed-base checks
+  EXPECT_THAT(sim.output, HasSubstr("done: 240/240 motion frames"));
+  EXPECT_THAT(sim.output, HasSubstr("safe stops     0"));
+  // A check that needs a floor does not apply to the bolted head.
+  const RunResult ground = Rehearse(
+      {"play", FaceTrajectory(), "--backend", "sim", "--checks", "ground", "--no-progress"});
+  EXPECT_EQ(ground.exit_code, 2);
+  EXPECT_THAT(ground.output, HasSubstr("does not apply to fixed-base robot"));
+}
+
 TEST_F(PlayFaceTest, DeviceErrorsAreClear) {
   const std::string motion = FaceTrajectory();
   const RunResult missing =
