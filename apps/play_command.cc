@@ -82,6 +82,7 @@ struct PlayArgs {
   std::vector<std::string> checks;
   double margin_rad = 0.02;
   double watchdog_ms = 100.0;
+  int board_watchdog_ms = FACE_DEFAULT_WATCHDOG_MS;
   double hold_s = 0.5;
   bool ignore_unknown_joints = false;
   bool no_progress = false;
@@ -347,7 +348,10 @@ int RunPlay(const PlayArgs& args) {
     sim_options.dt_s = 1.0 / rate_hz / 2.0;
     backend = std::make_unique<sim::SimBackend>(model, joints, sim_options);
   } else if (kind == BackendKind::kSerial) {
-    auto serial = std::make_unique<hardware::SerialFaceBackend>(args.backend, servos);
+    hardware::SerialFaceBackendOptions serial_options;
+    serial_options.watchdog_ms = args.board_watchdog_ms;
+    auto serial =
+        std::make_unique<hardware::SerialFaceBackend>(args.backend, servos, serial_options);
     face = serial.get();
     backend = std::move(serial);
   } else if (kind == BackendKind::kMaestro) {
@@ -534,6 +538,12 @@ void AddPlayCommand(CLI::App& app) {
                    "Safe stop when the device sends no fresh state for this long (ms)")
       ->default_val(args->watchdog_ms)
       ->check(CLI::Range(1.0, 10000.0));
+  command
+      ->add_option("--board-watchdog-ms", args->board_watchdog_ms,
+                   "serial: the board ramps to neutral after this long without the host (sent "
+                   "in CONFIG)")
+      ->default_val(args->board_watchdog_ms)
+      ->check(CLI::Range(20, 60000));
   command->add_option("--hold", args->hold_s, "Hold the last frame this long (s)")
       ->default_val(args->hold_s)
       ->check(CLI::Range(0.0, 60.0));

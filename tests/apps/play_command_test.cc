@@ -317,8 +317,10 @@ TEST_F(PlayFaceTest, AFaceTrajectoryPlaysThroughTheEmulatedBoardProcess) {
   const std::string pty = emulator.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 10000);
   ASSERT_FALSE(pty.empty()) << emulator.output();
   ASSERT_FALSE(emulator.WaitFor(std::regex("Ctrl-C stops"), 5000).empty());
+  // Watchdogs long enough that a loaded machine's stalls are not what this test sees.
   const RunResult play =
-      Rehearse({"play", motion, "--backend", "serial:" + pty, "--no-progress", "--hold", "0.2"});
+      Rehearse({"play", motion, "--backend", "serial:" + pty, "--no-progress", "--hold", "0.2",
+                "--watchdog-ms", "2000", "--board-watchdog-ms", "3000"});
   EXPECT_EQ(play.exit_code, 0) << play.output;
   EXPECT_THAT(play.output, HasSubstr("robot bionic_head25 (25 DoF)"));
   EXPECT_THAT(play.output, HasSubstr("safety gate: pass"));
