@@ -237,8 +237,11 @@ TEST(SerialFaceBackend, AnUnpluggedPortIsDetectedWithin100MsAndTheGovernorStopsS
   FaceEmulatorOptions options = EmulatorFor(head);
   options.faults.disconnect_after_s = 0.8;
   FaceBoardEmulator emulator(options);
-  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos);
-  core::Governor governor(backend, head.Limits(), GovernorAt(kRateHz));
+  // Long watchdogs: the hang-up itself must stop the governor, not a stall of a loaded machine.
+  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos, BoardOptions(2000));
+  core::GovernorOptions governor_options = GovernorAt(kRateHz);
+  governor_options.watchdog_timeout_s = 1.0;
+  core::Governor governor(backend, head.Limits(), governor_options);
   Recording recording;
   (void)Play(head, backend, governor, 3.0, &recording);
   ASSERT_TRUE(emulator.disconnect_time().has_value());
