@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/backend/echo_backend.h"
 #include "core/backend/governor.h"
@@ -25,6 +26,8 @@
 #include "core/face/motion_templates.h"
 #include "core/face/servo_map.h"
 #include "core/face/servo_spec.h"
+#include "core/motion/retarget.h"
+#include "core/motion/shape_adaptation.h"
 #include "core/safety/gate.h"
 #include "core/safety/safety_config.h"
 #include "core/trajectory/joint_trajectory.h"
@@ -234,29 +237,27 @@ int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend
 
 int RunPlay(const PlayArgs& args) {
   const BackendKind kind = ParseBackend(args.backend);
-  const std::string extension = std::filesystem::path(args.motion).extension().string();
-  if (extension == ".npy" || extension == ".bvh") {
-    throw std::invalid_argument(args.motion +
-                                ": a human motion; retarget it to the robot first (rehearse "
-                                "retarget " +
-                                args.motion + " -o motion.csv)");
-  }
+  std::string extension = std::filesystem::path(args.motion).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool human = extension == ".npy" || extension == ".bvh";
   core::SafetyConfig config;
   if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
 
   // The input: a blendshape CSV (mapped to the head's servos first) or a joint trajectory. A
   // face input (blendshapes, or a trajectory of the head's servo joints) and the face-board
   // backends default to the bionic head.
-  const bool blendshapes = IsBlendshapeCsv(args.motion);
+  const bool blendshapes = !human && IsBlendshapeCsv(args.motion);
   std::optional<core::JointTrajectory> read_trajectory;
-  if (!blendshapes) read_trajectory = core::ReadTrajectory(args.motion);
+  if (!blendshapes && !human) read_trajectory = core::ReadTrajectory(args.motion);
   const auto spec_joints_only = [&](const core::JointTrajectory& t, const std::string& urdf) {
     return args.servos.empty() ? urdf == BionicHeadPath() && NamesHeadServos(t)
                                : !t.joint_names.empty();
   };
   std::string robot_path = args.robot;
   if (robot_path.empty()) {
-    const bool face = blendshapes || IsFaceBoard(kind) || NamesHeadServos(*read_trajectory);
+    const bool face =
+        blendshapes || IsFaceBoard(kind) || (read_trajectory && NamesHeadServos(*read_trajectory));
     robot_path = face ? BionicHeadPath() : DefaultRobotPath();
   }
   const core::LoadedRobot loaded = args.robot_flags.Load(robot_path);
@@ -266,6 +267,18 @@ int RunPlay(const PlayArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
                              e.what());
+  }
+  // Human motion is retargeted first, with the robot's retarget.yaml and the defaults of
+  // `rehearse retarget` (which has the flags to tune it; its output CSV plays here too).
+  if (human) {
+    const std::string retarget_path =
+        (std::filesystem::path(robot_path).parent_path() / "retarget.yaml").string();
+    const core::RetargetConfig retarget = core::LoadRetargetConfig(retarget_path, model);
+    const core::HumanMotion motion = core::ReadHumanMotion(args.motion);
+    core::RetargetResult result =
+        core::Retarget(motion, model, retarget, core::DetectJointMap(motion.skeleton), {});
+    std::printf("%s: retargeted: %s\n", args.motion.c_str(), RetargetSummary(result).c_str());
+    read_trajectory = std::move(result.trajectory);
   }
   // A face input on any backend, and every motion on a face board, plays within the servo
   // ranges of the spec.
@@ -497,8 +510,9 @@ void AddPlayCommand(CLI::App& app) {
   command
       ->add_option("MOTION", args->motion,
                    "Joint trajectory (.csv or .json; for the face: a servo trajectory as "
-                   "rehearse face -o writes), or a blendshape CSV (Live Link Face or plain; "
-                   "mapped to the head's servos first)")
+                   "rehearse face -o writes), a human motion (.npy or .bvh; retargeted first "
+                   "as rehearse retarget does with its defaults), or a blendshape CSV (Live "
+                   "Link Face or plain; mapped to the head's servos first)")
       ->required();
   command
       ->add_option("--backend", args->backend,

@@ -241,6 +241,22 @@ TEST_F(PlayCommandTest, RefusesAFailingMotionUnlessForced) {
   EXPECT_THAT(forced.output, ::testing::ContainsRegex("limited +[1-9][0-9]* position clamps"));
 }
 
+TEST_F(PlayCommandTest, RetargetsHumanMotionBeforeTheGate) {
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!std::filesystem::exists(npy)) GTEST_SKIP() << "third-party data absent: " << npy;
+  const RunResult run = Rehearse({"play", npy, "--backend", "sim", "--dry-run", "--checks",
+                                  "joint_position,joint_velocity", "--no-progress"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("retargeted: err "));
+  EXPECT_THAT(run.output, HasSubstr("playing on a dry run of sim"));
+  // A human motion file that is not one is refused as bad input, naming the file.
+  const std::string bad = (dir_ / "broken.bvh").string();
+  std::ofstream(bad) << "HIERARCHY\nROOT hips\n";
+  const RunResult refused = Rehearse({"play", bad, "--backend", "sim", "--dry-run"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("broken.bvh"));
+}
+
 TEST_F(PlayCommandTest, DryRunOfUdpOpensNoDevice) {
   // Nothing listens on port 9 of loopback (discard); a dry run never sends there.
   const RunResult run =
