@@ -143,8 +143,7 @@ TEST(EmulateCommand, RefusesBadUsageWithExitCodeTwo) {
     ASSERT_GT(emulator.pid(), 0);
     EXPECT_EQ(emulator.Wait(5000), 2) << extra[0];
     if (extra[0] == "--servos") {
-      EXPECT_THAT(emulator.output(),
-                  HasSubstr("/nonexistent/servos.yaml: cannot open"));
+      EXPECT_THAT(emulator.output(), HasSubstr("/nonexistent/servos.yaml: cannot open"));
     }
   }
 }
