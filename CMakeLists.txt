@@ -41,6 +41,11 @@ set(REHEARSE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   list(APPEND REHEARSE_WARNINGS -Wno-restrict)
 endif()
+# With -fsanitize=address GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ (std::regex,
+# std::function); the Release build keeps the warning.
+if(REHEARSE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND REHEARSE_WARNINGS -Wno-maybe-uninitialized)
+endif()
 function(rehearse_target_defaults target)
   target_compile_options(${target} PRIVATE ${REHEARSE_WARNINGS})
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
