@@ -126,13 +126,6 @@ std::string Beside(const std::string& urdf, const char* name) {
   return (std::filesystem::path(urdf).parent_path() / name).string();
 }
 
-// The convention of ROS/Gazebo URDFs: a root link named `world` fixes the robot in place.
-bool IsFixedBase(const core::RobotModel& model) { return model.links().front().name == "world"; }
-
-bool IsFloatingBaseCheck(const std::string& name) {
-  return name == "ground" || name == "balance" || name == "physics_replay";
-}
-
 std::string Lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -300,20 +293,7 @@ int RunPlay(const PlayArgs& args) {
   const double rate_hz = args.rate_hz > 0 ? args.rate_hz : IsFaceBoard(kind) ? 100.0 : 500.0;
 
   // 1. The safety gate (a fixed-base robot: the joint and self-collision checks, as validate).
-  std::vector<std::string> check_names = args.checks;
-  if (IsFixedBase(model)) {
-    for (const std::string& name : check_names) {
-      if (IsFloatingBaseCheck(name)) {
-        throw std::runtime_error("--checks: '" + name + "' does not apply to fixed-base robot '" +
-                                 model.name() + "' (root link 'world')");
-      }
-    }
-    if (check_names.empty()) {
-      for (const std::string& name : sim::AllCheckNames()) {
-        if (!IsFloatingBaseCheck(name)) check_names.push_back(name);
-      }
-    }
-  }
+  const std::vector<std::string> check_names = ChecksForRobot(model, args.checks);
   const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), check_names));
   std::printf("robot %s (%d DoF), motion %s: %d frames, %.2f s\n", model.name().c_str(),
               model.num_positions(), args.motion.c_str(), bound.num_frames(),

@@ -2,8 +2,10 @@
 
 #include <functional>
 #include <iostream>
+#include <stdexcept>
 
 #include "apps/commands.h"
+#include "sim/checks.h"
 
 namespace rehearse::apps {
 namespace {
@@ -43,5 +45,27 @@ int ReportErrors(const std::function<int()>& body) {
 void SetSelected(std::function<int()> run) { Selected() = std::move(run); }
 
 int RunSelected() { return Selected() ? Selected()() : 2; }
+
+bool IsFixedBase(const core::RobotModel& model) { return model.links().front().name == "world"; }
+
+std::vector<std::string> ChecksForRobot(const core::RobotModel& model,
+                                        const std::vector<std::string>& requested) {
+  if (!IsFixedBase(model)) return requested;
+  const auto floating_base_only = [](const std::string& name) {
+    return name == "ground" || name == "balance" || name == "physics_replay";
+  };
+  for (const std::string& name : requested) {
+    if (floating_base_only(name)) {
+      throw std::runtime_error("--checks: '" + name + "' does not apply to fixed-base robot '" +
+                               model.name() + "' (root link 'world')");
+    }
+  }
+  if (!requested.empty()) return requested;
+  std::vector<std::string> names;
+  for (const std::string& name : sim::AllCheckNames()) {
+    if (!floating_base_only(name)) names.push_back(name);
+  }
+  return names;
+}
 
 }  // namespace rehearse::apps

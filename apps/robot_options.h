@@ -27,4 +27,13 @@ int ReportErrors(const std::function<int()>& body);
 /// Registers the function that runs when this subcommand was chosen.
 void SetSelected(std::function<int()> run);
 
+/// The convention of ROS/Gazebo URDFs: a root link named `world` fixes the robot in place.
+bool IsFixedBase(const core::RobotModel& model);
+
+/// The checks to run on `model`: `requested` (empty: all), except that a fixed-base robot stands
+/// on no floor, so ground, balance and the floating-base physics replay are left out of the
+/// default and refused (std::runtime_error naming the check) when requested.
+std::vector<std::string> ChecksForRobot(const core::RobotModel& model,
+                                        const std::vector<std::string>& requested);
+
 }  // namespace rehearse::apps

@@ -124,13 +124,6 @@ void DrawProgress(int done, int total, const std::string& last) {
   std::fflush(stderr);
 }
 
-// The convention of ROS/Gazebo URDFs: a root link named `world` fixes the robot in place.
-bool IsFixedBase(const core::RobotModel& model) { return model.links().front().name == "world"; }
-
-bool IsFloatingBaseCheck(const std::string& name) {
-  return name == "ground" || name == "balance" || name == "physics_replay";
-}
-
 int RunValidate(const ValidateArgs& args) {
   core::SafetyConfig config;
   if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
@@ -152,21 +145,8 @@ int RunValidate(const ValidateArgs& args) {
   }
   // A fixed-base robot (root link `world`, e.g. the bionic head bolted to its mount) stands
   // on no floor: ground, balance and the floating-base physics replay do not apply.
-  std::vector<std::string> check_names = args.checks;
   const bool fixed_base = IsFixedBase(model);
-  if (fixed_base) {
-    for (const std::string& name : check_names) {
-      if (IsFloatingBaseCheck(name)) {
-        throw std::runtime_error("--checks: '" + name + "' does not apply to fixed-base robot '" +
-                                 model.name() + "' (root link 'world')");
-      }
-    }
-    if (check_names.empty()) {
-      for (const std::string& name : sim::AllCheckNames()) {
-        if (!IsFloatingBaseCheck(name)) check_names.push_back(name);
-      }
-    }
-  }
+  const std::vector<std::string> check_names = ChecksForRobot(model, args.checks);
   const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), check_names));
 
   const std::vector<std::string> inputs =
