@@ -77,16 +77,7 @@ int RunFace(const FaceArgs& args) {
   core::FaceSolverOptions options;
   options.smoothness = args.smoothness;
   options.symmetry = args.symmetry;
-  if (!args.no_rate_limits) {
-    const core::SafetyConfig safety;
-    for (const core::Servo& servo : spec.servos) {
-      const core::Joint& joint = model.joint(model.FindJoint(servo.joint));
-      options.velocity_limits.push_back(joint.velocity_limit);
-      options.acceleration_limits.push_back(joint.type == core::JointType::kPrismatic
-                                                ? safety.joint_acceleration.default_limit_m_s2
-                                                : safety.joint_acceleration.default_limit_rad_s2);
-    }
-  }
+  if (!args.no_rate_limits) core::SetServoRateLimits(spec, model, core::SafetyConfig{}, &options);
   const core::FaceMapResult result = core::MapFaceTrack(map, track, options);
   const auto solved_at = Clock::now();
   const core::FaceErrors errors = core::CompareFaceTracks(track, result.reconstructed);

@@ -172,14 +172,7 @@ core::JointTrajectory MapBlendshapes(const std::string& path, const core::RobotM
   const core::BlendshapeTrack track = core::ReadBlendshapes(path);
   const core::ServoMap map = core::FitServoMap(spec, motion_templates);
   core::FaceSolverOptions options;
-  const core::SafetyConfig safety;
-  for (const core::Servo& servo : spec.servos) {
-    const core::Joint& joint = model.joint(model.FindJoint(servo.joint));
-    options.velocity_limits.push_back(joint.velocity_limit);
-    options.acceleration_limits.push_back(joint.type == core::JointType::kPrismatic
-                                              ? safety.joint_acceleration.default_limit_m_s2
-                                              : safety.joint_acceleration.default_limit_rad_s2);
-  }
+  core::SetServoRateLimits(spec, model, core::SafetyConfig{}, &options);
   const core::FaceMapResult result = core::MapFaceTrack(map, track, options);
   std::printf("face input %s: %d blendshape frames mapped to %d servos\n", path.c_str(),
               track.num_frames(), spec.size());

@@ -143,30 +143,6 @@ json VerdictJson(const core::Verdict& verdict) {
   return {{"passed", verdict.passed}, {"seconds", verdict.seconds}, {"checks", checks}};
 }
 
-// The smallest common timecode rate that holds every frame field (FF of HH:MM:SS:FF.mmm) of a
-// Live Link Face CSV: the file does not say its rate, its largest frame field bounds it.
-double LiveLinkTimecodeFps(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  int max_frame = 0;
-  while (std::getline(in, line)) {
-    const size_t comma = line.find(',');
-    const std::string timecode = line.substr(0, comma);
-    const size_t third = timecode.rfind(':');
-    if (third == std::string::npos) continue;
-    try {
-      max_frame = std::max(max_frame, std::stoi(timecode.substr(third + 1)));
-    } catch (const std::exception&) {
-      // The reader reports the malformed cell with its line.
-    }
-  }
-  for (const double fps : {24.0, 25.0, 30.0, 48.0, 50.0, 60.0}) {
-    if (max_frame < fps) return fps;
-  }
-  return 60.0;
-}
-
 // The head's servo track for each face cue, placed on the timeline clock.
 struct FaceTrack {
   const core::RobotModel* model = nullptr;
@@ -496,30 +472,25 @@ int RunScenario(const RunArgs& args) {
           core::LoadMotionTemplates((dir / "templates.yaml").string(), spec);
       const core::ServoMap map = core::FitServoMap(spec, templates);
       core::FaceSolverOptions options;
-      for (const core::Servo& servo : spec.servos) {
-        const core::Joint& joint = head->joint(head->FindJoint(servo.joint));
-        options.velocity_limits.push_back(joint.velocity_limit);
-        options.acceleration_limits.push_back(joint.type == core::JointType::kPrismatic
-                                                  ? safety.joint_acceleration.default_limit_m_s2
-                                                  : safety.joint_acceleration.default_limit_rad_s2);
-      }
+      core::SetServoRateLimits(spec, *head, safety, &options);
       for (const core::FaceCue& cue : timeline.face_cues) {
         core::BlendshapeReadOptions read;
-        read.timecode_fps = LiveLinkTimecodeFps(cue.blendshapes_csv);
-        const core::BlendshapeTrack track = core::ReadLiveLinkFaceCsv(cue.blendshapes_csv, read);
+        read.timecode_fps = core::kDetectTimecodeFps;  // as the scenario loader read it
+        const core::BlendshapeTrack track = core::ReadBlendshapes(cue.blendshapes_csv, read);
         const core::FaceMapResult result = core::MapFaceTrack(map, track, options);
         core::BoundTrajectory servos = core::BindTrajectory(result.servos, *head);
         const double t_first = servos.times_s.front();
         for (double& t : servos.times_s) t -= t_first;
         face.frames += servos.num_frames();
         face.saturation_events += result.events.size();
-        face_json.push_back({{"turn", cue.turn},
-                             {"blendshapes", cue.blendshapes_csv},
-                             {"start_s", cue.start_s},
-                             {"duration_s", servos.times_s.back()},
-                             {"frames", servos.num_frames()},
-                             {"timecode_fps", read.timecode_fps},
-                             {"saturation_events", result.events.size()}});
+        face_json.push_back(
+            {{"turn", cue.turn},
+             {"blendshapes", cue.blendshapes_csv},
+             {"start_s", cue.start_s},
+             {"duration_s", servos.times_s.back()},
+             {"frames", servos.num_frames()},
+             {"timecode_fps", track.timecode_fps > 0 ? json(track.timecode_fps) : json(nullptr)},
+             {"saturation_events", result.events.size()}});
         std::vector<Eigen::Isometry3d> bases(static_cast<size_t>(servos.num_frames()),
                                              Eigen::Isometry3d::Identity());
         face.pieces.push_back(
@@ -706,6 +677,7 @@ int RunScenario(const RunArgs& args) {
                   {"speech_s", turn.speech_s},
                   {"speech_synthesised", turn.speech_synthesised},
                   {"motion_s", turn.motion_s},
+                  {"face_s", turn.face_s},
                   {"motion_source", turn.motion_source},
                   {"motion_skipped", turn.motion_skipped},
                   {"face", turn.face_csv}};

@@ -10,5 +10,5 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 # OSMesa comes first among the graphics libraries: a libGL ahead of it makes glGetString
 # return NULL.
 target_link_libraries(rehearse_sim PUBLIC rehearse_core PkgConfig::BULLET64
-  PRIVATE PkgConfig::OSMESA assimp::assimp PkgConfig::FFMPEG PkgConfig::ESPEAK_NG)
+  PRIVATE PkgConfig::OSMESA assimp::assimp PkgConfig::FFMPEG PkgConfig::ESPEAK_NG Threads::Threads)
 target_include_directories(rehearse_sim SYSTEM PUBLIC ${BULLET64_INCLUDE_DIRS})

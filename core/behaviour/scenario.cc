@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/behaviour/yaml_input.h"
+#include "core/face/blendshape_track.h"
 #include "core/motion/retarget.h"
 
 namespace rehearse::core {
@@ -25,13 +26,6 @@ std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-std::string Trim(const std::string& s) {
-  const size_t begin = s.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
-  if (begin == std::string::npos) return "";
-  const size_t end = s.find_last_not_of(" \t\r\n");
-  return s.substr(begin, end - begin + 1);
 }
 
 // A path written in the scenario, relative to the scenario's folder unless absolute; it must
@@ -177,42 +171,18 @@ MotionSource ReadMotion(const YamlAt& at, const YAML::Node& node, const Scenario
   return motion;
 }
 
-// A Live Link Face CSV: header `Timecode,BlendShapeCount,<names>...` and rows of as many
-// cells. The values themselves are the face pipeline's to read.
-void CheckFaceCsv(const YamlAt& at, const YAML::Node& node, const std::string& file) {
-  std::ifstream in(file);
-  std::string line;
-  if (!std::getline(in, line)) YamlFail(at, node, "face CSV '" + file + "' is empty");
-  std::vector<std::string> header;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    header.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+// Reads the face track as the face stage will (Live Link Face timecodes at the rate the file
+// implies), so a malformed file is refused at load, naming the key; returns its length (s).
+double ReadFaceTrackLength(const YamlAt& at, const YAML::Node& node, const std::string& file) {
+  BlendshapeReadOptions read;
+  read.timecode_fps = kDetectTimecodeFps;
+  BlendshapeTrack track;
+  try {
+    track = ReadBlendshapes(file, read);
+  } catch (const std::exception& e) {
+    YamlFail(at, node, std::string("face track: ") + e.what());
   }
-  if (header.size() < 3 || Lower(header[0]) != "timecode" ||
-      Lower(header[1]) != "blendshapecount") {
-    YamlFail(at, node,
-             "face CSV '" + file +
-                 "': expected a Live Link Face header 'Timecode,BlendShapeCount,EyeBlinkLeft,"
-                 "...', found '" +
-                 line.substr(0, 60) + "'");
-  }
-  int line_number = 1;
-  int rows = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (Trim(line).empty()) continue;
-    const size_t cells = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-    if (cells != header.size()) {
-      YamlFail(at, node,
-               "face CSV " + file + ":" + std::to_string(line_number) + ": expected " +
-                   std::to_string(header.size()) + " cells, found " + std::to_string(cells));
-    }
-    ++rows;
-  }
-  if (rows == 0) YamlFail(at, node, "face CSV '" + file + "' has a header but no frames");
+  return track.times_s.back() - track.times_s.front();
 }
 
 }  // namespace
@@ -471,7 +441,8 @@ Scenario LoadScenario(const std::string& path, const ScenarioLoadOptions& option
           YamlFail(face_at.Child("blendshapes"), face, "missing (required)");
         if (!has_head) YamlFail(face_at, face, "a face track needs bionic_head25 in robots");
         turn.face_csv = ResolveFile(face_at.Child("blendshapes"), face["blendshapes"], path);
-        CheckFaceCsv(face_at.Child("blendshapes"), face["blendshapes"], turn.face_csv);
+        turn.face_duration_s =
+            ReadFaceTrackLength(face_at.Child("blendshapes"), face["blendshapes"], turn.face_csv);
       }
     }
     if (turn.user_text.empty() && turn.speech_text.empty() &&

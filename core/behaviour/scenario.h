@@ -67,8 +67,11 @@ struct ScenarioTurn {
   /// What the robot says (synthesised by the runner); may be empty.
   std::string speech_text;
   MotionSource motion;
-  /// Blendshape CSV (Live Link Face format) for the head, resolved; empty for none.
+  /// Blendshape file for the head (Live Link Face CSV, plain blendshape CSV or JSON; see
+  /// core/face/blendshape_track.h), resolved; empty for none.
   std::string face_csv;
+  /// The face track's length (s), first to last frame; 0 without one.
+  double face_duration_s = 0.0;
   std::string location;
 };
 
@@ -133,7 +136,8 @@ struct ScenarioLoadOptions {
 /// robots, conditions, camera presets, clips or checks, and missing files (motion, face CSV,
 /// robot URDF) are refused with std::runtime_error "FILE:LINE: key 'PATH': what was expected,
 /// what was found". Motion files are read (CSV/JSON trajectories, .npy/.bvh human motion) so
-/// a malformed one is refused here too; a face CSV must have the Live Link Face header.
+/// a malformed one is refused here too; so are face tracks (core::ReadBlendshapes, with Live
+/// Link Face timecodes at the rate the file implies), whose length is kept.
 Scenario LoadScenario(const std::string& path, const ScenarioLoadOptions& options = {});
 
 }  // namespace rehearse::core

@@ -126,7 +126,13 @@ std::optional<JointTrajectory> ResolveTurnMotion(const Scenario& scenario, size_
       const HumanMotion human = ReadHumanMotion(motion.file);
       const std::string config_path =
           (fs::path(body.source_path()).parent_path() / "retarget.yaml").string();
-      const RetargetConfig config = LoadRetargetConfig(config_path, body);
+      RetargetConfig config = LoadRetargetConfig(config_path, body);
+      // The scenario's seed drives the genetic search, one stream per turn (SplitMix64 of
+      // seed and turn), so a scenario replays exactly and turns do not share random numbers.
+      uint64_t z = scenario.random_seed + 0x9E3779B97F4A7C15ull * (static_cast<uint64_t>(turn) + 1);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      config.seed = z ^ (z >> 31);
       RetargetOptions options;
       options.fps = hz;
       trajectory =
@@ -203,7 +209,8 @@ Timeline BuildTimeline(const Scenario& scenario, const std::vector<double>& spee
                                DescribeMotion(source.motion) +
                                ") skipped; the robot stands instead");
     }
-    turn.end_s = turn.response_start_s + std::max(turn.speech_s, turn.motion_s);
+    if (!turn.face_csv.empty()) turn.face_s = source.face_duration_s;
+    turn.end_s = turn.response_start_s + std::max({turn.speech_s, turn.motion_s, turn.face_s});
 
     const int k = turn.index;
     event(turn.start_s, "turn_start", k, "");
@@ -221,6 +228,7 @@ Timeline BuildTimeline(const Scenario& scenario, const std::vector<double>& spee
     if (!turn.face_csv.empty()) {
       timeline.face_cues.push_back({k, turn.face_csv, turn.response_start_s});
       event(turn.response_start_s, "face_start", k, turn.face_csv);
+      event(turn.response_start_s + turn.face_s, "face_end", k, "");
     }
     event(turn.end_s, "turn_end", k, "");
     t = turn.end_s + (i + 1 < n ? timing.gap_s : 0.0);

@@ -12,8 +12,8 @@
 namespace rehearse::core {
 
 /// One turn placed on the timeline. A turn is the user's line (shown for its reading time),
-/// a short response delay, then the robot's answer: speech and motion start together and the
-/// answer lasts as long as the longer of the two.
+/// a short response delay, then the robot's answer: speech, motion and face start together and
+/// the answer lasts as long as the longest of the three.
 struct TimelineTurn {
   int index = 0;
   std::string user_text;
@@ -23,10 +23,11 @@ struct TimelineTurn {
   double response_start_s = 0.0;
   double end_s = 0.0;
   /// Lengths (s): the user's line, the robot's speech (0 when the condition has no speech),
-  /// and its motion (0 for none).
+  /// its motion (0 for none) and its face track (0 for none).
   double user_s = 0.0;
   double speech_s = 0.0;
   double motion_s = 0.0;
+  double face_s = 0.0;
   /// True when speech_s came from the synthesiser, false when it is an estimate.
   bool speech_synthesised = false;
   /// What the motion is, for reports ("clip wave", "clips wave@0 nod@2.5", the file path,
@@ -58,7 +59,7 @@ struct SpeechSegment {
 struct TimelineEvent {
   double time_s = 0.0;
   /// "turn_start", "user_line", "speech_start", "speech_end", "motion_start", "motion_end",
-  /// "face_start", "turn_end".
+  /// "face_start", "face_end", "turn_end".
   std::string kind;
   int turn = 0;
   std::string text;
@@ -95,7 +96,8 @@ struct Timeline {
 /// The motion of turn `turn` on its own, from 0, sampled at the scenario's control rate, every
 /// coordinate of `body` as a column: a clip, composed clips (ComposeClips), or a file — a
 /// joint trajectory read and bound to the model, or human motion retargeted (core/motion, with
-/// retarget.yaml beside the body URDF) — resampled linearly. A file motion that does not start
+/// retarget.yaml beside the body URDF; its genetic search seeded from scenario.random_seed and
+/// the turn) — resampled linearly. A file motion that does not start
 /// or end standing gets a minimum-jerk ramp from and back to standing (at least 0.5 s, long
 /// enough to keep under half of every velocity limit). A base trajectory in the file is not
 /// played (the robot stands in place) and a note says so. Empty for a turn without motion.
@@ -106,8 +108,8 @@ std::optional<JointTrajectory> ResolveTurnMotion(const Scenario& scenario, size_
 
 /// Places the turns one after another: lead_in_s of standing, then per turn the user's line
 /// (EstimateSpeechDuration at timing.words_per_minute; 0 without one) and response_delay_s,
-/// then the answer for max(speech, motion), then gap_s before the next turn and tail_s after
-/// the last. `speech_durations_s` gives each turn's synthesised speech length (s, one per
+/// then the answer for max(speech, motion, face track), then gap_s before the next turn and tail_s
+/// after the last. `speech_durations_s` gives each turn's synthesised speech length (s, one per
 /// turn) or is empty to use estimates. The condition decides what plays: VF has no motion, MF
 /// no speech. A scenario duration_s pads the end with standing; turns running past it extend
 /// the timeline and add a note. `skip_motion_turns` lists turns whose motion is replaced by

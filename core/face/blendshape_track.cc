@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -255,6 +256,32 @@ BlendshapeTrack ReadCsv(const std::string& path, const BlendshapeReadOptions& op
   track.values = Eigen::MatrixXd::Zero(frames, kNumFaceInputs);
   track.eye_angles_rad = Eigen::MatrixXd::Zero(has_eyes ? frames : 0, 6);
   track.times_s.reserve(static_cast<size_t>(frames));
+  double timecode_fps = options.timecode_fps;
+  if (live_link && timecode_fps == kDetectTimecodeFps) {
+    // The largest frame field bounds the rate; a malformed cell is reported below.
+    double max_frame = 0.0;
+    for (int f = 0; f < frames; ++f) {
+      const CsvRow& row = rows[static_cast<size_t>(f) + 1];
+      double absolute = 0.0;
+      if (row.cells.empty() ||
+          !ParseTimecode(row.cells[0], std::numeric_limits<double>::infinity(), &absolute)) {
+        continue;
+      }
+      const std::string_view cell = row.cells[0];
+      double frame = 0.0;
+      if (ParseNumber(cell.substr(cell.rfind(':') + 1), &frame)) {
+        max_frame = std::max(max_frame, frame);
+      }
+    }
+    timecode_fps = 60.0;
+    for (const double fps : {24.0, 25.0, 30.0, 48.0, 50.0, 60.0}) {
+      if (max_frame < fps) {
+        timecode_fps = fps;
+        break;
+      }
+    }
+  }
+  if (live_link) track.timecode_fps = timecode_fps;
   std::optional<double> first_time;
   for (int f = 0; f < frames; ++f) {
     const CsvRow& row = rows[static_cast<size_t>(f) + 1];
@@ -266,9 +293,9 @@ BlendshapeTrack ReadCsv(const std::string& path, const BlendshapeReadOptions& op
     double time = 0.0;
     if (live_link) {
       double absolute = 0.0;
-      if (!ParseTimecode(row.cells[0], options.timecode_fps, &absolute)) {
+      if (!ParseTimecode(row.cells[0], timecode_fps, &absolute)) {
         Fail(At(path, row.line, 0) + ": expected a timecode HH:MM:SS:FF.mmm (frames below " +
-             FormatDouble(options.timecode_fps) + " fps), found " + Quoted(row.cells[0]));
+             FormatDouble(timecode_fps) + " fps), found " + Quoted(row.cells[0]));
       }
       if (!first_time) first_time = absolute;
       time = absolute - *first_time;
@@ -335,8 +362,8 @@ std::string Indexed(const char* key, size_t i, size_t j) {
 }  // namespace
 
 BlendshapeTrack ReadLiveLinkFaceCsv(const std::string& path, const BlendshapeReadOptions& options) {
-  if (!(options.timecode_fps > 0.0)) {
-    throw std::invalid_argument("timecode fps must be > 0");
+  if (!(options.timecode_fps > 0.0) && options.timecode_fps != kDetectTimecodeFps) {
+    throw std::invalid_argument("timecode fps must be > 0 (or kDetectTimecodeFps)");
   }
   return ReadCsv(path, options, true);
 }

@@ -25,15 +25,23 @@ struct BlendshapeTrack {
   std::vector<std::string> missing;
   /// Where the track came from, for messages.
   std::string source;
+  /// The rate its Live Link Face timecodes were read at (given or detected); 0 for other
+  /// formats.
+  double timecode_fps = 0.0;
 
   int num_frames() const { return static_cast<int>(times_s.size()); }
 };
+
+/// BlendshapeReadOptions::timecode_fps value that detects the rate from the file.
+inline constexpr double kDetectTimecodeFps = 0.0;
 
 /// How blendshape files are read.
 struct BlendshapeReadOptions {
   /// Positional order of JSON weight rows that carry no names (the file's own "order" key wins).
   BlendshapeOrder order = BlendshapeOrder::kApple;
   /// Frame rate of Live Link Face timecodes `HH:MM:SS:FF.mmm` (the FF field counts frames).
+  /// The file does not say its rate; kDetectTimecodeFps takes the smallest of the usual rates
+  /// (24, 25, 30, 48, 50, 60) above every frame field of the file.
   double timecode_fps = 60.0;
   /// Coefficients within this much outside [0, 1] are clamped into it; further out refused.
   double tolerance = 0.02;

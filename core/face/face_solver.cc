@@ -249,4 +249,22 @@ FaceMapResult MapFaceTrack(const ServoMap& map, const BlendshapeTrack& track,
   return result;
 }
 
+void SetServoRateLimits(const ServoSpec& spec, const RobotModel& head, const SafetyConfig& safety,
+                        FaceSolverOptions* options) {
+  options->velocity_limits.clear();
+  options->acceleration_limits.clear();
+  for (const Servo& servo : spec.servos) {
+    const int index = head.FindJoint(servo.joint);
+    if (index < 0) {
+      throw std::invalid_argument("servo " + std::to_string(servo.id) + ": joint '" + servo.joint +
+                                  "' is not in " + head.name());
+    }
+    const Joint& joint = head.joint(index);
+    options->velocity_limits.push_back(joint.velocity_limit);
+    options->acceleration_limits.push_back(joint.type == JointType::kPrismatic
+                                               ? safety.joint_acceleration.default_limit_m_s2
+                                               : safety.joint_acceleration.default_limit_rad_s2);
+  }
+}
+
 }  // namespace rehearse::core

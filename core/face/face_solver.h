@@ -9,6 +9,8 @@
 
 #include "core/face/blendshape_track.h"
 #include "core/face/servo_map.h"
+#include "core/robot/robot_model.h"
+#include "core/safety/safety_config.h"
 #include "core/trajectory/joint_trajectory.h"
 
 namespace rehearse::core {
@@ -29,6 +31,13 @@ struct FaceSolverOptions {
   /// Fraction of the velocity and acceleration limits the solve may use (margin for the gate).
   double limit_fraction = 0.95;
 };
+
+/// Sets `options`' speed and acceleration limits for the servos of `spec` (id order): each
+/// servo's joint velocity limit from `head`, and the gate's default acceleration limit from
+/// `safety` (rad/s² or m/s² by joint type), so a mapped track passes the gate's rate checks.
+/// Throws std::invalid_argument naming a servo whose joint `head` lacks.
+void SetServoRateLimits(const ServoSpec& spec, const RobotModel& head, const SafetyConfig& safety,
+                        FaceSolverOptions* options);
 
 /// Why a servo could not reach its target in a frame.
 enum class ServoBound : std::uint8_t { kNone, kRange, kVelocity, kAcceleration };

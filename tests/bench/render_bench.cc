@@ -1,4 +1,5 @@
-// Rendering and encoding speed at 640x480 for humanoid58: render alone, encode alone, both.
+// Rendering and encoding speed at 640x480 for humanoid58: render alone, encode alone, both
+// (one after the other, and pipelined as `rehearse run` does).
 #include <sys/resource.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "core/robot/urdf_loader.h"
 #include "sim/render/renderer.h"
+#include "sim/video/render_video.h"
 #include "sim/video/video_writer.h"
 
 namespace rehearse::sim {
@@ -119,33 +121,41 @@ void BM_Encode(benchmark::State& state) {
 }
 BENCHMARK(BM_Encode)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Render and encode as `rehearse run` does (RenderVideo), 30 frames per iteration; arg 1 =
+// encoding on a second thread while the next frame renders, 0 = one after the other.
 void BM_RenderAndEncode(benchmark::State& state) {
   RenderOptions options;
   Renderer renderer(options);
   const Camera camera = BenchCamera();
-  FrameOverlay overlay;
-  overlay.subtitle = "Hello, I am rehearsing.";
   Image image;
-  renderer.Render({Pose(0)}, camera, overlay, &image);
+  renderer.Render({Pose(0)}, camera, FrameOverlay{}, &image);
+  RenderVideoOptions schedule;
+  schedule.pipelined = state.range(0) != 0;
+  const FrameSource source = [](int k, double time_s) {
+    FrameContent content;
+    content.scene = {Pose(k)};
+    content.overlay.time_s = time_s;
+    content.overlay.subtitle = "Hello, I am rehearsing.";
+    return content;
+  };
   int64_t frames = 0;
   const double cpu_start_s = ProcessCpuSeconds();
   for (auto _ : state) {
     VideoOptions video;
     VideoWriter writer(OutputPath(), video);
-    for (int k = 0; k < 30; ++k) {
-      overlay.time_s = k / 30.0;
-      renderer.Render({Pose(k)}, camera, overlay, &image);
-      writer.WriteFrame(image);
-    }
-    writer.Finish();
-    frames += 30;
+    frames += RenderVideo(source, 30, camera, &renderer, &writer, {}, schedule).frames;
   }
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
   ReportCpu(state, cpu_start_s, frames);
   std::filesystem::remove(OutputPath());
 }
-BENCHMARK(BM_RenderAndEncode)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderAndEncode)
+    ->ArgName("pipelined")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace rehearse::sim

@@ -138,9 +138,36 @@ TEST(ScenarioTest, FaceScenarioTakesTheHeadAndALiveLinkFaceCsv) {
   EXPECT_THAT(s.head_urdf, HasSubstr("bionic_head25.urdf"));
   EXPECT_EQ(s.camera.preset, CameraSpec::Preset::kFaceCloseup);
   EXPECT_THAT(s.turns[0].face_csv, HasSubstr("face_good.csv"));
-  EXPECT_THAT(
-      LoadError("scenario_bad_face_csv.yaml", options),
-      AllOf(HasSubstr("key 'turns[0].face.blendshapes'"), HasSubstr("Live Link Face header")));
+  // Frame fields up to 23: 24-fps timecodes, from 10:00:00:00 to 10:00:06:00.
+  EXPECT_DOUBLE_EQ(s.turns[0].face_duration_s, 6.0);
+  // The track is read at load, so a bad value is refused there, naming the key and the cell.
+  EXPECT_THAT(LoadError("scenario_bad_face_csv.yaml", options),
+              AllOf(HasSubstr("key 'turns[0].face.blendshapes'"), HasSubstr("face_bad.csv:3:"),
+                    HasSubstr("1.7")));
+}
+
+// The answer lasts as long as its longest part: here the 6-s face track, longer than the
+// speech and the nod.
+TEST(ScenarioTest, AFaceTrackLongerThanSpeechAndMotionSetsTheTurnsLength) {
+  ScenarioLoadOptions options = Options();
+  options.asset_dir = AssetsWithHead("face_length");
+  const Scenario s = LoadScenario(TestData("scenario_face.yaml"), options);
+  const Timeline t = BuildTimeline(s, {0.8}, &Humanoid58(), ClipLibrary(s.clip_dir));
+  ASSERT_EQ(t.turns.size(), 1u);
+  const TimelineTurn& turn = t.turns[0];
+  EXPECT_DOUBLE_EQ(turn.face_s, 6.0);
+  EXPECT_LT(turn.motion_s, 6.0);
+  EXPECT_DOUBLE_EQ(turn.speech_s, 0.8);
+  EXPECT_DOUBLE_EQ(turn.end_s, turn.response_start_s + 6.0);
+  EXPECT_GT(turn.duration_s(), 6.0);
+  bool face_end = false;
+  for (const TimelineEvent& e : t.events) {
+    if (e.kind == "face_end") {
+      face_end = true;
+      EXPECT_DOUBLE_EQ(e.time_s, turn.end_s);
+    }
+  }
+  EXPECT_TRUE(face_end);
 }
 
 // Every scenario shipped in scenarios/ loads and builds its timeline; the one with the head

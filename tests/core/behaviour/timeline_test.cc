@@ -181,5 +181,25 @@ TEST(TimelineTest, HumanMotionFilesAreRetargeted) {
   EXPECT_EQ(t.turns[0].motion->num_joints(), Humanoid58().num_positions());
 }
 
+// random_seed seeds the genetic search of retargeting: the same seed replays the same motion,
+// another seed searches differently.
+TEST(TimelineTest, RandomSeedDrivesTheRetargetingSearch) {
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!std::filesystem::exists(npy)) GTEST_SKIP() << "no shared data at " << npy;
+  const auto motion = [&](int seed) {
+    const Scenario s = LoadScenario(WriteScenario(
+        "seed" + std::to_string(seed),
+        "robots: [humanoid58]\ncondition: GMVF\nrandom_seed: " + std::to_string(seed) +
+            "\nturns:\n  - motion: {file: " + npy + "}\n"));
+    const ClipLibrary library(s.clip_dir);
+    return ResolveTurnMotion(s, 0, Humanoid58(), library).value().positions;
+  };
+  const Eigen::MatrixXd a = motion(1);
+  EXPECT_EQ(a, motion(1));
+  const Eigen::MatrixXd b = motion(2);
+  ASSERT_EQ(a.rows(), b.rows());
+  EXPECT_GT((a - b).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 }  // namespace
 }  // namespace rehearse::core

@@ -56,6 +56,39 @@ TEST_F(BlendshapeTrackTest, ReadsLiveLinkFaceCsvWithTimecodes) {
   EXPECT_TRUE(track.missing.empty() || track.missing.size() == 0u);
 }
 
+TEST_F(BlendshapeTrackTest, DetectsTheTimecodeRateFromTheLargestFrameField) {
+  BlendshapeReadOptions detect;
+  detect.timecode_fps = kDetectTimecodeFps;
+  // Frame fields up to 29: 30 fps (not 24, which has no frame 29; not 60).
+  const std::string thirty =
+      WriteText("thirty.csv", LiveLinkHeader() + LiveLinkRow("00:00:00:00.000") +
+                                  LiveLinkRow("00:00:00:29.000") + LiveLinkRow("00:00:01:15.000"));
+  const BlendshapeTrack a = ReadLiveLinkFaceCsv(thirty, detect);
+  EXPECT_DOUBLE_EQ(a.timecode_fps, 30.0);
+  EXPECT_NEAR(a.times_s[1], 29.0 / 30.0, 1e-9);
+  EXPECT_NEAR(a.times_s[2], 1.5, 1e-9);
+  // Frame fields up to 10: 24 fps, the smallest usual rate.
+  const std::string low = WriteText("low.csv", LiveLinkHeader() + LiveLinkRow("00:00:00:00.000") +
+                                                   LiveLinkRow("00:00:00:10.000"));
+  EXPECT_DOUBLE_EQ(ReadBlendshapes(low, detect).timecode_fps, 24.0);
+  // Given a rate, the reader keeps it; other formats have none.
+  EXPECT_DOUBLE_EQ(ReadLiveLinkFaceCsv(low).timecode_fps, 60.0);
+  const std::string plain = WriteText("plain.csv", "time,jawOpen\n0,0.1\n0.5,0.2\n");
+  EXPECT_DOUBLE_EQ(ReadBlendshapes(plain, detect).timecode_fps, 0.0);
+  // A frame field no usual rate holds is refused with its line.
+  const std::string beyond =
+      WriteText("beyond.csv", LiveLinkHeader() + LiveLinkRow("00:00:00:75.000"));
+  try {
+    (void)ReadLiveLinkFaceCsv(beyond, detect);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("beyond.csv:2:1"));
+  }
+  BlendshapeReadOptions negative;
+  negative.timecode_fps = -30;
+  EXPECT_THROW((void)ReadLiveLinkFaceCsv(low, negative), std::invalid_argument);
+}
+
 TEST_F(BlendshapeTrackTest, AcceptsBothCountSpellingsAndAnyHeaderCase) {
   std::string header = LiveLinkHeader("BlendshapeCount");
   for (char& c : header) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -171,11 +171,28 @@ TEST(ServoMapTest, RateLimitsHoldTheServosToTheirSpeedAndAcceleration) {
   const Head& head = BundledHead();
   const ServoMap& map = head.map;
   FaceSolverOptions options;
+  SafetyConfig safety;
+  safety.joint_acceleration.default_limit_m_s2 = 20.0;
+  safety.joint_acceleration.default_limit_rad_s2 = 150.0;
+  SetServoRateLimits(head.spec, *head.model, safety, &options);
+  ASSERT_EQ(options.velocity_limits.size(), head.spec.servos.size());
   for (const Servo& servo : head.spec.servos) {
     const Joint& joint = head.model->joint(head.model->FindJoint(servo.joint));
-    options.velocity_limits.push_back(joint.velocity_limit);
-    options.acceleration_limits.push_back(joint.type == JointType::kPrismatic ? 20.0 : 150.0);
+    const auto k = static_cast<size_t>(servo.id);
+    EXPECT_EQ(options.velocity_limits[k], joint.velocity_limit) << servo.joint;
+    EXPECT_EQ(options.acceleration_limits[k], joint.type == JointType::kPrismatic ? 20.0 : 150.0)
+        << servo.joint;
   }
+  // A spec naming a joint the model lacks is refused, naming it.
+  ServoSpec foreign = head.spec;
+  foreign.servos[3].joint = "no_such_joint";
+  try {
+    SetServoRateLimits(foreign, *head.model, safety, &options);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no_such_joint"));
+  }
+  SetServoRateLimits(head.spec, *head.model, safety, &options);
   // Blink hard, snap the jaw open and turn the head, every 5 frames at 60 fps.
   BlendshapeTrack track;
   const int frames = 120;
