@@ -36,6 +36,7 @@
 #include "hardware/joint_controller/control_loop.h"
 #include "hardware/joint_controller/udp_joint_backend.h"
 #include "hardware/maestro/maestro_backend.h"
+#include "hardware/maestro/maestro_uri.h"
 #include "hardware/serial/serial_uri.h"
 #include "sim/checks.h"
 #include "sim/sim_backend.h"
@@ -105,7 +106,7 @@ BackendKind ParseBackend(const std::string& spec) {
     return BackendKind::kSerial;
   }
   if (spec.rfind("maestro:", 0) == 0) {
-    (void)hardware::ParseSerialUri(spec, "maestro");
+    (void)hardware::ParseMaestroUri(spec);
     return BackendKind::kMaestro;
   }
   throw std::invalid_argument(
@@ -497,7 +498,7 @@ void AddPlayCommand(CLI::App& app) {
   command
       ->add_option("--backend", args->backend,
                    "sim, udp://HOST:PORT, serial:PATH[?baud=N] (the face board) or "
-                   "maestro:PATH[?baud=N] (a Pololu Maestro)")
+                   "maestro:PATH[?baud=N][&devices=D1,D2] (Pololu Maestros)")
       ->required();
   command->add_option("--robot", args->robot,
                       "Robot URDF (default: the bionic head for a face input or a face-board "

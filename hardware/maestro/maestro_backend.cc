@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "hardware/face_board/serial_face_backend.h"
-#include "hardware/serial/serial_uri.h"
+#include "hardware/maestro/maestro_uri.h"
 
 namespace rehearse::hardware {
 
@@ -16,12 +16,9 @@ MaestroBackend::MaestroBackend(const std::string& uri, std::vector<FaceServo> se
       uri_(uri),
       servos_(std::move(servos)),
       handshake_timeout_ms_(handshake_timeout_ms) {
-  (void)ParseSerialUri(uri_, "maestro");  // throws with the reason
-  if (servos_.empty() || servos_.size() > static_cast<size_t>(MaestroDriver::kMaxChannels)) {
-    throw std::invalid_argument(
-        uri_ + ": a Maestro has at most " + std::to_string(MaestroDriver::kMaxChannels) +
-        " channels; the servo table has " + std::to_string(servos_.size()) + " servos");
-  }
+  if (servos_.empty()) throw std::invalid_argument(uri_ + ": an empty servo table");
+  // Both throw with the reason.
+  boards_ = MaestroBoardsFor(ParseMaestroUri(uri_), uri_, servos_.size());
   last_command_.resize(static_cast<Eigen::Index>(servos_.size()));
   for (size_t i = 0; i < servos_.size(); ++i)
     last_command_[static_cast<Eigen::Index>(i)] = servos_[i].neutral;
@@ -31,27 +28,35 @@ MaestroBackend::~MaestroBackend() = default;
 
 core::BackendStatus MaestroBackend::OnConfigure() {
   try {
-    driver_ = MaestroDriver::Open(uri_, servos_);
+    const MaestroUri parsed = ParseMaestroUri(uri_);
+    driver_ = std::make_unique<MaestroDriver>(SerialPort::Open(parsed.path, parsed.baud), servos_,
+                                              boards_);
   } catch (const std::exception& e) {
     SetError(e.what());
     return core::BackendStatus::kIoError;
   }
-  uint16_t errors = 0;
-  const IoStatus status = driver_->GetErrors(&errors, handshake_timeout_ms_);
-  if (status != IoStatus::kOk) {
-    SetError(uri_ + ": no answer to Get Errors within " + std::to_string(handshake_timeout_ms_) +
-             " ms (" + IoStatusName(status) +
-             "): is a Maestro on its command port, in USB Dual Port mode?");
-    driver_.reset();
-    return status == IoStatus::kTimeout ? core::BackendStatus::kTimeout
-                                        : core::BackendStatus::kIoError;
-  }
-  if (errors != 0) {
-    char hex[16];
-    std::snprintf(hex, sizeof(hex), "0x%04x", errors);
-    SetError(uri_ + ": the Maestro reports errors " + hex);
-    driver_.reset();
-    return core::BackendStatus::kDeviceFault;
+  for (size_t k = 0; k < boards_.size(); ++k) {
+    const int device = boards_[k].device;
+    const std::string which = device < 0 ? "the Maestro" : "device " + std::to_string(device);
+    uint16_t errors = 0;
+    const IoStatus status = driver_->GetErrors(&errors, handshake_timeout_ms_, k);
+    if (status != IoStatus::kOk) {
+      SetError(uri_ + ": no answer to Get Errors from " + which + " within " +
+               std::to_string(handshake_timeout_ms_) + " ms (" + IoStatusName(status) +
+               (device < 0 ? "): is a Maestro on its command port, in USB Dual Port mode?"
+                           : "): is a Maestro with this device number on the line, the first in "
+                             "USB Chained mode?"));
+      driver_.reset();
+      return status == IoStatus::kTimeout ? core::BackendStatus::kTimeout
+                                          : core::BackendStatus::kIoError;
+    }
+    if (errors != 0) {
+      char hex[16];
+      std::snprintf(hex, sizeof(hex), "0x%04x", errors);
+      SetError(uri_ + ": " + which + " reports errors " + hex);
+      driver_.reset();
+      return core::BackendStatus::kDeviceFault;
+    }
   }
   return core::BackendStatus::kOk;
 }

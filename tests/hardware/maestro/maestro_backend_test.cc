@@ -5,8 +5,11 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -51,6 +54,79 @@ std::vector<uint8_t> PlayMaestro(const PseudoTerminal& pty, uint16_t errors, int
   }
   return got;
 }
+
+// Maestros daisy-chained on one line, played on the pty's master side: it reads the compact
+// protocol (as the board in USB mode, device -1) and the Pololu protocol (0xAA, device number,
+// command without its top bit), acts on the commands of its own device numbers only, and
+// answers their Get Errors with 0.
+class MaestroChain {
+ public:
+  MaestroChain(const PseudoTerminal& pty, std::vector<int> devices)
+      : pty_(pty), devices_(std::move(devices)) {}
+
+  // Serves the line for `ms`.
+  void Serve(int ms) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd pfd{pty_.master_fd(), POLLIN, 0};
+      if (::poll(&pfd, 1, 5) <= 0) continue;
+      uint8_t buffer[256];
+      const ssize_t n = ::read(pty_.master_fd(), buffer, sizeof(buffer));
+      for (ssize_t i = 0; i < n; ++i) Push(buffer[i]);
+    }
+  }
+
+  // Set Multiple Targets each device acted on, and its channels' last targets (0.25 µs).
+  std::map<int, int> commands;
+  std::map<int, std::map<int, uint16_t>> targets;
+  int bytes_not_understood = 0;
+
+ private:
+  void Push(uint8_t byte) {
+    pending_.push_back(byte);
+    // A command: [0xAA device] opcode data...; the compact opcode has its top bit set.
+    size_t at = 0;
+    int device = -1;
+    if (pending_[0] == 0xAA) {
+      if (pending_.size() < 3) return;
+      device = pending_[1];
+      at = 2;
+    }
+    const uint8_t opcode = static_cast<uint8_t>(pending_[at] | 0x80);
+    if (opcode == 0xA1) {
+      if (Mine(device)) {
+        const uint8_t reply[2] = {0, 0};
+        (void)::write(pty_.master_fd(), reply, 2);
+      }
+      pending_.clear();
+      return;
+    }
+    if (opcode != 0x9F) {
+      ++bytes_not_understood;
+      pending_.clear();
+      return;
+    }
+    if (pending_.size() < at + 3) return;
+    const size_t count = pending_[at + 1];
+    const size_t first = pending_[at + 2];
+    if (pending_.size() < at + 3 + 2 * count) return;
+    if (Mine(device)) {
+      ++commands[device];
+      for (size_t c = 0; c < count; ++c) {
+        targets[device][static_cast<int>(first + c)] =
+            static_cast<uint16_t>(pending_[at + 3 + 2 * c] | (pending_[at + 4 + 2 * c] << 7));
+      }
+    }
+    pending_.clear();
+  }
+  bool Mine(int device) const {
+    return std::find(devices_.begin(), devices_.end(), device) != devices_.end();
+  }
+
+  const PseudoTerminal& pty_;
+  std::vector<int> devices_;
+  std::vector<uint8_t> pending_;
+};
 
 core::JointLimits Limits(const std::vector<FaceServo>& servos) {
   core::JointLimits limits;
@@ -135,6 +211,62 @@ TEST(MaestroBackend, ConfigureFailsWithoutAMaestroOrWithItsErrorsSet) {
   EXPECT_THAT(missing.last_error(), HasSubstr("/nonexistent/ttyACM0"));
 }
 
+TEST(MaestroBackend, TwentyFiveServosOnTwoDaisyChainedMaestrosByDeviceNumber) {
+  PseudoTerminal pty;
+  const std::vector<FaceServo> servos = DefaultFaceServos();  // 25
+  MaestroBackend backend("maestro:" + pty.slave_path() + "?devices=12,13", servos);
+  core::GovernorOptions options;
+  options.period_s = 0.01;
+  options.position_margin = 0.01;
+  core::Governor governor(backend, Limits(servos), options);
+  ASSERT_EQ(governor.Admit(true, false), core::BackendStatus::kOk);
+  MaestroChain chain(pty, {12, 13});
+  std::thread device([&] { chain.Serve(500); });
+  ASSERT_EQ(governor.Start(0.0), core::BackendStatus::kOk) << governor.last_error();
+  Eigen::VectorXd target(25);
+  for (Eigen::Index i = 0; i < 25; ++i) target[i] = 0.02 * static_cast<double>(i) - 0.25;
+  for (int k = 1; k <= 20; ++k) {
+    ASSERT_EQ(governor.Cycle(0.01 * k, target), core::BackendStatus::kOk) << backend.last_error();
+  }
+  device.join();
+  EXPECT_EQ(backend.driver()->commands_sent(), 20u);
+  EXPECT_EQ(chain.bytes_not_understood, 0);
+  // One Set Multiple Targets per board and cycle: servos 0..12 on device 12's channels 0..12,
+  // servos 13..24 on device 13's channels 0..11, each the last governed command.
+  EXPECT_EQ(chain.commands[12], 20);
+  EXPECT_EQ(chain.commands[13], 20);
+  ASSERT_EQ(chain.targets[12].size(), 13u);
+  ASSERT_EQ(chain.targets[13].size(), 12u);
+  const Eigen::VectorXd& sent = governor.last_command().position();
+  for (size_t i = 0; i < 25; ++i) {
+    const int dev = i < 13 ? 12 : 13;
+    const int channel = static_cast<int>(i < 13 ? i : i - 13);
+    EXPECT_EQ(chain.targets[dev][channel],
+              MaestroDriver::QuarterMicros(servos[i], sent[static_cast<Eigen::Index>(i)]))
+        << "servo " << i;
+  }
+  (void)governor.Finish();
+}
+
+TEST(MaestroBackend, AMissingDeviceNumberFailsConfigureNamingIt) {
+  PseudoTerminal pty;
+  MaestroBackend backend("maestro:" + pty.slave_path() + "?devices=12,13&channels=24,1",
+                         DefaultFaceServos(), 100);
+  MaestroChain chain(pty, {12});  // device 13 is not on the line
+  std::thread device([&] { chain.Serve(400); });
+  EXPECT_EQ(backend.Configure(), core::BackendStatus::kTimeout);
+  device.join();
+  EXPECT_THAT(backend.last_error(), HasSubstr("no answer to Get Errors from device 13"));
+  // The single-board default stays the compact protocol: Get Errors is 0xA1 alone.
+  PseudoTerminal single;
+  MaestroBackend four("maestro:" + single.slave_path(), FourServos());
+  MaestroChain usb(single, {-1});
+  std::thread board([&] { usb.Serve(300); });
+  EXPECT_EQ(four.Configure(), core::BackendStatus::kOk) << four.last_error();
+  board.join();
+  EXPECT_EQ(usb.bytes_not_understood, 0);
+}
+
 TEST(MaestroBackend, RefusesTablesItCannotDriveAndBadUris) {
   EXPECT_THROW(MaestroBackend("serial:/dev/null", FourServos()), std::invalid_argument);
   EXPECT_THROW(MaestroBackend("maestro:/dev/null", {}), std::invalid_argument);
@@ -144,6 +276,8 @@ TEST(MaestroBackend, RefusesTablesItCannotDriveAndBadUris) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("at most 24 channels; the servo table has 25 servos"));
   }
+  EXPECT_THROW(MaestroBackend("maestro:/dev/null?devices=12,13&channels=20,4", DefaultFaceServos()),
+               std::invalid_argument);
 }
 
 }  // namespace

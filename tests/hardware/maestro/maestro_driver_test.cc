@@ -48,6 +48,33 @@ TEST(Maestro, EncodesSetMultipleTargetsInSevenBitHalves) {
               ElementsAre(0x9F, 3, 2, 0x70, 0x2E, 0x20, 0x1F, 0x7F, 0x7F));
 }
 
+TEST(Maestro, ThePololuProtocolAddressesADeviceNumber) {
+  const std::vector<uint16_t> targets = {6000, 4000};
+  // 0xAA, device 12, 0x9F without its top bit, then the compact command's data.
+  EXPECT_THAT(MaestroDriver::EncodeSetMultipleTargets(0, targets, 12),
+              ElementsAre(0xAA, 12, 0x1F, 2, 0, 0x70, 0x2E, 0x20, 0x1F));
+}
+
+TEST(Maestro, OneCycleOnTwoBoardsIsOneWriteOfOneCommandPerDevice) {
+  PseudoTerminal pty;
+  MaestroDriver maestro(
+      SerialPort::Open(pty.slave_path()), ThreeServos(),
+      {{.device = 12, .first_servo = 0, .count = 2}, {.device = 13, .first_servo = 2, .count = 1}});
+  ASSERT_EQ(maestro.SetTargets(std::vector<double>{0.0, 0.785, 0.25}), IoStatus::kOk);
+  EXPECT_THAT(ReadMaster(pty, 16),
+              ElementsAre(0xAA, 12, 0x1F, 2, 0, 6000 & 0x7F, 6000 >> 7, 4000 & 0x7F, 4000 >> 7,
+                          0xAA, 13, 0x1F, 1, 0, 5984 & 0x7F, 5984 >> 7));
+  EXPECT_EQ(maestro.commands_sent(), 1u);
+  // Boards that skip or repeat servos are refused.
+  EXPECT_THROW(MaestroDriver(SerialPort::Open(pty.slave_path()), ThreeServos(),
+                             {{.device = 12, .first_servo = 0, .count = 2},
+                              {.device = 13, .first_servo = 1, .count = 2}}),
+               std::invalid_argument);
+  EXPECT_THROW(MaestroDriver(SerialPort::Open(pty.slave_path()), ThreeServos(),
+                             {{.device = 12, .first_servo = 0, .count = 2}}),
+               std::invalid_argument);
+}
+
 TEST(Maestro, StreamsClampedTargetsThatThePtyReadsBack) {
   PseudoTerminal pty;
   MaestroDriver maestro(SerialPort::Open(pty.slave_path()), ThreeServos());
@@ -100,7 +127,8 @@ TEST(Maestro, RefusesTablesItCannotDriveAndBadUris) {
     (void)MaestroDriver::Open("serial:" + pty.slave_path(), ThreeServos());
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("expected maestro:PATH[?baud=N], found scheme 'serial'"));
+    EXPECT_THAT(e.what(), HasSubstr("expected maestro:PATH[?baud=N][&devices=...][&channels=...], "
+                                    "found scheme 'serial'"));
   }
   auto maestro = MaestroDriver::Open("maestro:" + pty.slave_path() + "?baud=57600", ThreeServos());
   EXPECT_EQ(maestro->port().baud(), 57600);
