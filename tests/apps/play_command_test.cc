@@ -333,10 +333,13 @@ TEST_F(PlayFaceTest, AFaceTrajectoryPlaysThroughTheEmulatedBoardProcess) {
   const std::string pty = emulator.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 10000);
   ASSERT_FALSE(pty.empty()) << emulator.output();
   ASSERT_FALSE(emulator.WaitFor(std::regex("Ctrl-C stops"), 5000).empty());
-  // Watchdogs long enough that a loaded machine's stalls are not what this test sees.
+  // Two processes: the emulator's being descheduled is no host silence to the board (it reads
+  // what waited before it judges), but this play process stalling alone is, and the emulator
+  // stalling alone starves the telemetry the governor watches (seen > 100 ms on the loaded
+  // 2-core VM). Both watchdogs keep a margin over such stalls: 1 s.
   const RunResult play =
       Rehearse({"play", motion, "--backend", "serial:" + pty, "--no-progress", "--hold", "0.2",
-                "--watchdog-ms", "2000", "--board-watchdog-ms", "3000"});
+                "--watchdog-ms", "1000", "--board-watchdog-ms", "1000"});
   EXPECT_EQ(play.exit_code, 0) << play.output;
   EXPECT_THAT(play.output, HasSubstr("robot bionic_head25 (25 DoF)"));
   EXPECT_THAT(play.output, HasSubstr("safety gate: pass"));

@@ -3,6 +3,13 @@
 
 #include <string.h>
 
+/* Milliseconds from `then` to `now` on the wrapping 32-bit clock; 0 when `then` is later (a
+ * byte stamped by the UART interrupt after the main loop read the clock for its tick). */
+static uint32_t elapsed_ms(uint32_t now, uint32_t then) {
+  const uint32_t d = now - then;
+  return d > 0x7FFFFFFFu ? 0u : d;
+}
+
 static int16_t clamp16(int32_t v, int16_t lo, int16_t hi) {
   if (v < lo) return lo;
   if (v > hi) return hi;
@@ -232,17 +239,24 @@ static void send_telemetry(face_firmware* fw) {
 
 void face_fw_tick(face_firmware* fw, uint32_t now_ms) {
   fw->now_ms = now_ms;
-  if (fw->parser.n > 0 && now_ms - fw->last_byte_ms > FACE_FW_INTERBYTE_TIMEOUT_MS)
+  const uint32_t step_ms = elapsed_ms(now_ms, fw->last_tick_ms);
+  /* A step longer than a tick can be means this loop was stalled: the bytes that came in
+   * meanwhile may still wait in the UART buffer, unread. Such a tick judges no timeout (the next
+   * one does, once they are read); two in a row do. */
+  const int judge = step_ms <= FACE_FW_MAX_STEP_MS || fw->skipped_stalled_tick;
+  fw->skipped_stalled_tick = (uint8_t)!judge;
+  if (judge && fw->parser.n > 0 &&
+      elapsed_ms(now_ms, fw->last_byte_ms) > FACE_FW_INTERBYTE_TIMEOUT_MS)
     face_parser_expire(&fw->parser, on_frame, fw);
 
-  if (fw->mode == FACE_MODE_RUNNING && now_ms - fw->last_host_ms > fw->settings.watchdog_ms) {
+  if (judge && fw->mode == FACE_MODE_RUNNING &&
+      elapsed_ms(now_ms, fw->last_host_ms) > fw->settings.watchdog_ms) {
     fw->mode = FACE_MODE_WATCHDOG;
     fw->watchdog_trips++;
     for (unsigned i = 0; i < fw->settings.servo_count; ++i) fw->target[i] = fw->servos[i].neutral;
   }
 
-  uint32_t dt_ms = now_ms - fw->last_tick_ms;
-  if (dt_ms > FACE_FW_MAX_STEP_MS) dt_ms = FACE_FW_MAX_STEP_MS;
+  const uint32_t dt_ms = step_ms > FACE_FW_MAX_STEP_MS ? FACE_FW_MAX_STEP_MS : step_ms;
   fw->last_tick_ms = now_ms;
   if (!estopped(fw)) {
     for (unsigned i = 0; i < fw->settings.servo_count; ++i) {
@@ -262,7 +276,7 @@ void face_fw_tick(face_firmware* fw, uint32_t now_ms) {
   }
   update_pwm(fw);
 
-  if (now_ms - fw->last_telemetry_ms >= fw->settings.telemetry_period_ms) {
+  if (elapsed_ms(now_ms, fw->last_telemetry_ms) >= fw->settings.telemetry_period_ms) {
     fw->last_telemetry_ms = now_ms;
     send_telemetry(fw);
   }

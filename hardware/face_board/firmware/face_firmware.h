@@ -41,7 +41,8 @@ typedef struct face_firmware {
   uint8_t configured;
   uint8_t have_host_seq;
   uint8_t watchdog_trips;
-  uint16_t events; /**< event fault bits since the last TELEMETRY */
+  uint8_t skipped_stalled_tick; /**< the last tick came after a stall and judged no timeout */
+  uint16_t events;              /**< event fault bits since the last TELEMETRY */
   uint16_t last_host_seq;
   uint16_t tx_seq;
   uint32_t lost_frames;
@@ -65,7 +66,14 @@ int face_fw_init(face_firmware* fw, const face_board_settings* settings,
  * may be written from inside this call). */
 void face_fw_receive(face_firmware* fw, const uint8_t* data, size_t n, uint32_t now_ms);
 
-/** Advances the board clock: watchdog, slew limiter, PWM outputs, periodic TELEMETRY. */
+/** Advances the board clock: watchdog, slew limiter, PWM outputs, periodic TELEMETRY.
+ *
+ * Times are compared as differences on the wrapping 32-bit clock; a frame or byte stamped later
+ * than `now_ms` (an interrupt that ran after the loop read its clock) counts as just arrived.
+ * A tick that comes more than FACE_FW_MAX_STEP_MS after the previous one (the loop itself was
+ * stalled) neither trips the watchdog nor expires a partial frame: what the host sent during
+ * the stall may still be unread. The next tick judges both with the full elapsed time, so a
+ * host that really went silent still trips it. */
 void face_fw_tick(face_firmware* fw, uint32_t now_ms);
 
 /** Optional: `hook` sees every frame that passed the CRC, before the board acts on it (a

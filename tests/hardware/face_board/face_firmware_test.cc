@@ -175,6 +175,86 @@ TEST_F(FaceFirmwareTest, SilentHostRampsToNeutralAfterTheWatchdogTimeout) {
   EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
 }
 
+// Regression: the board's own loop stalls for 400 ms (a blocked main loop, an emulator thread
+// that is not scheduled) while the host keeps streaming; its frames wait in the UART buffer.
+// The first tick after the stall used to compare the stale "last frame" time with the new
+// clock and trip the watchdog before those frames were read.
+TEST_F(FaceFirmwareTest, AStalledBoardLoopDoesNotTakeItsOwnStallForHostSilence) {
+  for (uint32_t t = 1000; t <= 2000; ++t) {
+    if (t % 20 == 0) SendTargets({5000, 0, 5000}, t);
+    face_fw_tick(&fw_, t);
+  }
+  ASSERT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  face_fw_tick(&fw_, 2400);  // the loop is back; the frames of 2020 .. 2400 are still unread
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  for (uint32_t t = 2020; t <= 2400; t += 20) SendTargets({5000, 0, 5000}, 2400);
+  for (uint32_t t = 2401; t <= 2800; ++t) {
+    if (t % 20 == 0) SendTargets({5000, 0, 5000}, t);
+    face_fw_tick(&fw_, t);
+  }
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  EXPECT_EQ(fw_.watchdog_trips, 0);
+  EXPECT_EQ(face_fw_position(&fw_, 0), 5000);
+}
+
+// The stall does not hide a host that really went silent: the tick after the stalled one
+// judges with the whole elapsed time, and so do two stalled ticks in a row.
+TEST_F(FaceFirmwareTest, AHostSilentThroughABoardStallStillTripsTheWatchdog) {
+  SendTargets({5000, 0, 5000}, 1000);
+  face_fw_tick(&fw_, 1000);
+  face_fw_tick(&fw_, 1400);  // stalled: not judged
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  face_fw_tick(&fw_, 1401);  // nothing arrived: 401 ms of silence
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_WATCHDOG);
+  EXPECT_EQ(fw_.watchdog_trips, 1);
+
+  SendTargets({5000, 0, 5000}, 2000);
+  face_fw_tick(&fw_, 2000);
+  ASSERT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  face_fw_tick(&fw_, 2400);  // stalled
+  face_fw_tick(&fw_, 2800);  // stalled again: judged this time
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_WATCHDOG);
+  EXPECT_EQ(fw_.watchdog_trips, 2);
+}
+
+// Regression: a frame stamped by the UART interrupt one millisecond after the main loop read
+// the clock for its tick made `now - last_frame` wrap to 2^32 - 1 and tripped the watchdog.
+TEST_F(FaceFirmwareTest, AFrameStampedAfterTheTickClockIsNoSilence) {
+  SendTargets({5000, 0, 5000}, 1000);
+  for (uint32_t t = 1000; t <= 1100; ++t) {
+    SendTargets({5000, 0, 5000}, t + 1);  // received "after" the tick below read its clock
+    face_fw_tick(&fw_, t);
+  }
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  EXPECT_EQ(fw_.watchdog_trips, 0);
+  EXPECT_EQ(wire_.telemetry.back().faults & FACE_FAULT_FRAMING, 0);
+}
+
+// Regression: half a frame, then the board's loop stalls for 30 ms before it reads the rest;
+// the tick after the stall used to expire the half frame (20-ms inter-byte timeout) and lose it.
+TEST_F(FaceFirmwareTest, AFrameSplitByABoardStallIsNotExpired) {
+  face_set_targets msg{};
+  msg.count = 3;
+  msg.targets[0] = 4000;
+  uint8_t payload[FACE_MAX_PAYLOAD];
+  uint8_t frame[FACE_MAX_FRAME];
+  const size_t n = face_encode(FACE_MSG_SET_TARGETS, seq_++, payload,
+                               face_pack_set_targets(&msg, payload), frame, sizeof(frame));
+  face_fw_tick(&fw_, 1000);
+  face_fw_receive(&fw_, frame, 5, 1000);
+  face_fw_tick(&fw_, 1060);  // stalled: the rest is still in the UART buffer
+  face_fw_receive(&fw_, frame + 5, n - 5, 1060);
+  face_fw_tick(&fw_, 1061);
+  EXPECT_EQ(fw_.parser.stats.frames, 1u);
+  EXPECT_EQ(fw_.parser.stats.resyncs, 0u);
+  EXPECT_EQ(face_fw_mode(&fw_), FACE_MODE_RUNNING);
+  // A real 20-ms gap between bytes, with the loop ticking, still gives the frame up.
+  face_fw_receive(&fw_, frame, 5, 1100);
+  for (uint32_t t = 1101; t <= 1125; ++t) face_fw_tick(&fw_, t);
+  EXPECT_EQ(fw_.parser.n, 0u);
+  EXPECT_EQ(fw_.parser.stats.resyncs, 1u);
+}
+
 TEST_F(FaceFirmwareTest, HeartbeatsKeepTheWatchdogFed) {
   SendTargets({5000, 0, 5000}, 1000);
   for (uint32_t t = 1001; t <= 3000; ++t) {

@@ -156,8 +156,12 @@ size_t ExpectArrivedIntact(const Head& head, const Recording& recording,
 TEST(SerialFaceBackend, AFaceTrajectoryArrivesIntactThroughTheGovernor) {
   const Head head;
   FaceBoardEmulator emulator(EmulatorFor(head));
-  // Watchdogs long enough that a loaded machine's stalls are not what this test sees.
-  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos, BoardOptions(2000));
+  // The board's default 300-ms watchdog: a stall of the emulator's thread (or of the whole
+  // process) is no host silence to the firmware (it reads what waited before it judges), so
+  // only this thread stalling alone for 300 ms, a real silence, could trip it. The governor's
+  // watchdog gets 1 s: the emulator's thread stalling alone for 100 ms does starve its telemetry.
+  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos,
+                            BoardOptions(FACE_DEFAULT_WATCHDOG_MS));
   EXPECT_EQ(backend.joint_names(), ServoJointNames(head.servos));
   EXPECT_EQ(backend.num_joints(), 25);
   core::GovernorOptions governor_options = GovernorAt(kRateHz);
@@ -203,7 +207,9 @@ TEST(SerialFaceBackend, CorruptedBytesAreRefusedByCrcCountedAndThePlayGoesOn) {
   options.faults.corrupt = 0.002;
   options.faults.seed = 11;
   FaceBoardEmulator emulator(options);
-  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos, BoardOptions(2000));
+  // The board's default watchdog, the governor's at 1 s (see the test above).
+  SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos,
+                            BoardOptions(FACE_DEFAULT_WATCHDOG_MS));
   core::GovernorOptions governor_options = GovernorAt(kRateHz);
   governor_options.watchdog_timeout_s = 1.0;
   core::Governor governor(backend, head.Limits(), governor_options);
@@ -237,7 +243,9 @@ TEST(SerialFaceBackend, AnUnpluggedPortIsDetectedWithin100MsAndTheGovernorStopsS
   FaceEmulatorOptions options = EmulatorFor(head);
   options.faults.disconnect_after_s = 0.8;
   FaceBoardEmulator emulator(options);
-  // Long watchdogs: the hang-up itself must stop the governor, not a stall of a loaded machine.
+  // Long watchdogs: the hang-up itself must stop the governor. A board watchdog trip would be
+  // the same device fault, and this thread stalling alone for 300 ms on a loaded machine is a
+  // real host silence that trips the default one.
   SerialFaceBackend backend("serial:" + emulator.pty_path(), head.servos, BoardOptions(2000));
   core::GovernorOptions governor_options = GovernorAt(kRateHz);
   governor_options.watchdog_timeout_s = 1.0;
