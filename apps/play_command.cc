@@ -1,25 +1,19 @@
 // `rehearse play`: the safety gate, then the motion through the governor to a backend.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/backend_play.h"
 #include "apps/commands.h"
 #include "apps/retarget_report.h"
 #include "apps/robot_options.h"
-#include "core/backend/echo_backend.h"
-#include "core/backend/governor.h"
-#include "core/backend/player.h"
 #include "core/face/blendshape_track.h"
 #include "core/face/blendshapes.h"
 #include "core/face/face_solver.h"
@@ -28,48 +22,13 @@
 #include "core/face/servo_spec.h"
 #include "core/motion/retarget.h"
 #include "core/motion/shape_adaptation.h"
-#include "core/safety/gate.h"
 #include "core/safety/safety_config.h"
 #include "core/trajectory/joint_trajectory.h"
-#include "hardware/face_board/serial_face_backend.h"
-#include "hardware/face_board/servo_table.h"
-#include "hardware/joint_controller/control_loop.h"
-#include "hardware/joint_controller/udp_joint_backend.h"
-#include "hardware/maestro/maestro_backend.h"
-#include "hardware/maestro/maestro_uri.h"
-#include "hardware/serial/serial_uri.h"
+#include "hardware/face_board/firmware/face_protocol.h"
 #include "sim/checks.h"
-#include "sim/sim_backend.h"
 
 namespace rehearse::apps {
 namespace {
-
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-void OnStopSignal(int signal_number) { g_stop_signal = signal_number; }
-
-// Installs SIGINT/SIGTERM handlers for the life of the object and restores the old ones.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 struct PlayArgs {
   std::string motion;
@@ -91,33 +50,6 @@ struct PlayArgs {
   bool ignore_unknown_joints = false;
   bool no_progress = false;
 };
-
-// The backend named by --backend, or an error for one this build does not have.
-enum class BackendKind { kSim, kUdp, kSerial, kMaestro };
-
-BackendKind ParseBackend(const std::string& spec) {
-  if (spec == "sim") return BackendKind::kSim;
-  if (spec.rfind("udp://", 0) == 0) {
-    (void)hardware::ParseUdpUrl(spec);  // throws with the reason
-    return BackendKind::kUdp;
-  }
-  if (spec.rfind("serial:", 0) == 0) {
-    (void)hardware::ParseSerialUri(spec, "serial");
-    return BackendKind::kSerial;
-  }
-  if (spec.rfind("maestro:", 0) == 0) {
-    (void)hardware::ParseMaestroUri(spec);
-    return BackendKind::kMaestro;
-  }
-  throw std::invalid_argument(
-      "--backend: expected sim, udp://HOST:PORT, serial:PATH[?baud=N] or maestro:PATH[?baud=N], "
-      "found '" +
-      spec + "'");
-}
-
-bool IsFaceBoard(BackendKind kind) {
-  return kind == BackendKind::kSerial || kind == BackendKind::kMaestro;
-}
 
 std::string BionicHeadPath() {
   return std::string(REHEARSE_ASSET_DIR) + "/robots/bionic_head25/bionic_head25.urdf";
@@ -187,48 +119,6 @@ core::JointTrajectory MapBlendshapes(const std::string& path, const core::RobotM
   return result.servos;
 }
 
-std::string FirstViolation(const core::Verdict& verdict) {
-  const core::Violation* v = verdict.first_violation();
-  if (v == nullptr) return "";
-  char buffer[256];
-  std::snprintf(buffer, sizeof(buffer), "%s at %.2f s: %s%s%s %.3g %s (limit %.3g)",
-                v->check.c_str(), v->time_s, v->subject.c_str(), v->what.empty() ? "" : " ",
-                v->what.c_str(), v->value, v->unit.c_str(), v->limit);
-  return buffer;
-}
-
-std::string_view PhaseName(core::PlayerPhase phase) {
-  switch (phase) {
-    case core::PlayerPhase::kRampIn:
-      return "ramp-in";
-    case core::PlayerPhase::kPlaying:
-      return "playing";
-    case core::PlayerPhase::kHolding:
-      return "holding";
-    case core::PlayerPhase::kDone:
-      return "done";
-    case core::PlayerPhase::kStopped:
-      return "stopped";
-  }
-  return "";
-}
-
-// Device-side faults seen so far: failed reads and writes, fault reports, link losses.
-int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend* udp,
-                   const hardware::SerialFaceBackend* face) {
-  int64_t faults = g.read_failures + g.write_failures + g.fault_reads;
-  if (face != nullptr) {
-    const hardware::FaceLinkCounters c = face->counters();
-    faults += static_cast<int64_t>(c.crc_errors + c.framing_errors + c.telemetry_timeouts +
-                                   c.write_timeouts);
-  }
-  if (udp != nullptr) {
-    const hardware::UdpLinkStats& link = udp->link_stats();
-    faults += link.missing_replies + link.reordered_replies + link.bad_packets;
-  }
-  return faults;
-}
-
 int RunPlay(const PlayArgs& args) {
   const BackendKind kind = ParseBackend(args.backend);
   std::string extension = std::filesystem::path(args.motion).extension().string();
@@ -291,191 +181,29 @@ int RunPlay(const PlayArgs& args) {
   core::BindOptions bind;
   bind.ignore_unknown_joints = args.ignore_unknown_joints;
   const core::BoundTrajectory bound = core::BindTrajectory(trajectory, model, bind);
-  const double rate_hz = args.rate_hz > 0 ? args.rate_hz : IsFaceBoard(kind) ? 100.0 : 500.0;
 
   // 1. The safety gate (a fixed-base robot: the joint and self-collision checks, as validate).
-  const std::vector<std::string> check_names = ChecksForRobot(model, args.checks);
-  const core::Gate gate(core::SelectChecks(sim::MakeAllChecks(config), check_names));
   std::printf("robot %s (%d DoF), motion %s: %d frames, %.2f s\n", model.name().c_str(),
               model.num_positions(), args.motion.c_str(), bound.num_frames(),
               trajectory.duration_s());
   std::fflush(stdout);
-  const core::Verdict verdict = gate.Run({model, bound});
-  if (verdict.passed) {
-    std::printf("safety gate: pass (%zu checks, %.2f s)\n", verdict.checks.size(), verdict.seconds);
-  } else {
-    std::printf("safety gate: FAIL: %s\n", FirstViolation(verdict).c_str());
-  }
-  std::fflush(stdout);
+  const core::Verdict verdict = RunPlayGate(model, bound, config, args.checks);
 
-  // 2. Backend, governor and player. A face board plays the servo joints of the spec (in
-  // channel order), within the servo ranges.
-  std::vector<std::string> joints = model.position_names();
-  std::vector<hardware::FaceServo> servos;
-  if (IsFaceBoard(kind)) {
-    servos = hardware::FaceServosFromSpec(*spec, &model);
-    joints = hardware::ServoJointNames(servos);
-  }
-  Eigen::MatrixXd q(bound.num_frames(), static_cast<Eigen::Index>(joints.size()));
-  Eigen::VectorXd start_pose(static_cast<Eigen::Index>(joints.size()));
-  const std::vector<std::string> positions = model.position_names();
-  const Eigen::VectorXd defaults = model.default_positions();
-  for (size_t j = 0; j < joints.size(); ++j) {
-    const auto it = std::find(positions.begin(), positions.end(), joints[j]);
-    if (it == positions.end()) {
-      throw std::runtime_error(robot_path + ": servo joint '" + joints[j] +
-                               "' is not a moving joint of the robot");
-    }
-    const auto column = static_cast<Eigen::Index>(it - positions.begin());
-    q.col(static_cast<Eigen::Index>(j)) = bound.q.col(column);
-    start_pose[static_cast<Eigen::Index>(j)] =
-        servos.empty() ? defaults[column] : servos[j].neutral;
-  }
-  std::unique_ptr<core::Backend> backend;
-  hardware::UdpJointBackend* udp = nullptr;
-  hardware::SerialFaceBackend* face = nullptr;
-  const bool realtime = args.realtime || (kind != BackendKind::kSim && !args.dry_run);
-  if (args.dry_run) {
-    backend = std::make_unique<core::EchoBackend>(joints, start_pose);
-  } else if (kind == BackendKind::kSim) {
-    sim::SimJointDeviceOptions sim_options;
-    sim_options.dt_s = 1.0 / rate_hz / 2.0;
-    backend = std::make_unique<sim::SimBackend>(model, joints, sim_options);
-  } else if (kind == BackendKind::kSerial) {
-    hardware::SerialFaceBackendOptions serial_options;
-    serial_options.watchdog_ms = args.board_watchdog_ms;
-    auto serial =
-        std::make_unique<hardware::SerialFaceBackend>(args.backend, servos, serial_options);
-    face = serial.get();
-    backend = std::move(serial);
-  } else if (kind == BackendKind::kMaestro) {
-    backend = std::make_unique<hardware::MaestroBackend>(args.backend, servos);
-  } else {
-    auto udp_backend = std::make_unique<hardware::UdpJointBackend>(args.backend, joints);
-    udp = udp_backend.get();
-    backend = std::move(udp_backend);
-  }
-  core::GovernorOptions governor_options;
-  governor_options.period_s = 1.0 / rate_hz;
-  governor_options.position_margin = args.margin_rad;
-  governor_options.watchdog_timeout_s = args.watchdog_ms / 1000.0;
-  core::JointLimits limits = core::JointLimitsFromModel(model, joints, config);
-  if (spec) {
-    // The servo ranges (the URDF adds over-travel); the brows travel a few millimetres, so the
-    // margin may not exceed a quarter of any servo's range.
-    double narrowest = 1e9;
-    for (size_t j = 0; j < joints.size(); ++j) {
-      const int k = spec->FindJoint(joints[j]);
-      if (k < 0) continue;
-      const core::Servo& servo = spec->servos[static_cast<size_t>(k)];
-      limits.lower[static_cast<Eigen::Index>(j)] = servo.lower;
-      limits.upper[static_cast<Eigen::Index>(j)] = servo.upper;
-      narrowest = std::min(narrowest, servo.upper - servo.lower);
-    }
-    governor_options.position_margin = std::min(args.margin_rad, 0.25 * narrowest);
-  }
-  core::Governor governor(*backend, limits, governor_options);
-  core::Player player(bound.times_s, q, governor, {.rate_hz = rate_hz, .hold_s = args.hold_s});
-  if (governor.Admit(verdict.passed, args.force) != core::BackendStatus::kOk) {
-    std::printf("refused: the motion failed the safety gate (--force plays it anyway)\n");
-    return 1;
-  }
-  if (!verdict.passed) std::printf("warning: playing a motion that failed the gate (--force)\n");
-  std::printf("playing on %s%s at %.0f Hz%s\n", args.dry_run ? "a dry run of " : "",
-              args.backend.c_str(), rate_hz,
-              realtime ? " in real time" : " (faster than real time)");
-  std::fflush(stdout);
-
-  const StopSignals signals;
-  const core::BackendStatus start = governor.Start(0.0);
-  if (start != core::BackendStatus::kOk) {
-    throw std::runtime_error("cannot start " + backend->description() + ": " +
-                             std::string(core::BackendStatusName(start)) +
-                             (governor.last_error().empty() ? "" : ": " + governor.last_error()));
-  }
-  const bool show_progress = !args.no_progress && ::isatty(STDERR_FILENO) != 0;
-  const auto progress_every = static_cast<int64_t>(std::max(1.0, rate_hz / 10.0));
-  hardware::ControlLoopHooks hooks;
-  hooks.stop_requested = [] { return g_stop_signal != 0; };
-  hooks.on_cycle = [&](const core::Player& p, const core::Governor& g) {
-    if (!show_progress || p.timing().cycles % progress_every != 0) return;
-    constexpr int kWidth = 30;
-    const double fraction = p.duration_s() > 0 ? p.motion_time_s() / p.duration_s() : 1.0;
-    const int filled = static_cast<int>(fraction * kWidth);
-    std::fprintf(stderr, "\r[%s%s] %6.2f/%.2f s %-8s sent %lld  late %lld  faults %lld   ",
-                 std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), p.motion_time_s(),
-                 p.duration_s(), std::string(PhaseName(p.phase())).c_str(),
-                 static_cast<long long>(g.stats().commands_sent),
-                 static_cast<long long>(p.timing().late_cycles),
-                 static_cast<long long>(FaultCount(g.stats(), udp, face)));
-    std::fflush(stderr);
-  };
-  hardware::ControlLoopOptions loop;
-  loop.realtime = realtime;
-  (void)hardware::RunControlLoop(player, governor, loop, hooks);
-  if (show_progress) std::fprintf(stderr, "\n");
-  const core::GovernorStats stats = governor.stats();
-  const core::StopCause cause = governor.stop_cause();
-  const core::BackendStatus finish = governor.Finish();
-
-  // 3. Summary.
-  const core::PlayerTiming& timing = player.timing();
-  std::printf("\n%s: %d/%d motion frames, %.2f s of %.2f s\n",
-              player.phase() == core::PlayerPhase::kDone ? "done" : "stopped",
-              player.frames_played(), player.num_frames(), player.motion_time_s(),
-              player.duration_s());
-  std::printf("frames sent    %lld (%lld write failures)\n",
-              static_cast<long long>(stats.commands_sent),
-              static_cast<long long>(stats.write_failures));
-  std::printf("late cycles    %lld of %lld (period > %.1f ms)\n",
-              static_cast<long long>(timing.late_cycles), static_cast<long long>(timing.cycles),
-              1.5e3 / rate_hz);
-  std::printf("max jitter     %.3f ms (rms %.3f ms)\n", timing.max_jitter_s * 1e3,
-              timing.rms_jitter_s() * 1e3);
-  std::printf("faults         %lld (read failures %lld, stale reads %lld, device faults %lld)\n",
-              static_cast<long long>(FaultCount(stats, udp, face)),
-              static_cast<long long>(stats.read_failures),
-              static_cast<long long>(stats.stale_reads), static_cast<long long>(stats.fault_reads));
-  if (udp != nullptr) {
-    const hardware::UdpLinkStats& link = udp->link_stats();
-    std::printf(
-        "link           %lld replies, %lld missing, %lld late, %lld reordered, %lld bad; "
-        "round trip max %.3f ms\n",
-        static_cast<long long>(link.replies), static_cast<long long>(link.missing_replies),
-        static_cast<long long>(link.late_replies), static_cast<long long>(link.reordered_replies),
-        static_cast<long long>(link.bad_packets), link.max_round_trip_s * 1e3);
-  }
-  if (face != nullptr) {
-    const hardware::FaceLinkCounters c = face->counters();
-    std::printf(
-        "face link      %llu telemetry, %llu CRC errors, %llu framing errors, %llu resyncs "
-        "(%llu bytes skipped), %llu board frames lost, %llu telemetry timeouts, %llu write "
-        "timeouts, %lld clamped by the board\n",
-        static_cast<unsigned long long>(c.telemetry_received),
-        static_cast<unsigned long long>(c.crc_errors),
-        static_cast<unsigned long long>(c.framing_errors),
-        static_cast<unsigned long long>(c.resyncs),
-        static_cast<unsigned long long>(c.discarded_bytes),
-        static_cast<unsigned long long>(c.board_frames_lost),
-        static_cast<unsigned long long>(c.telemetry_timeouts),
-        static_cast<unsigned long long>(c.write_timeouts),
-        static_cast<long long>(face->clamped_reports()));
-  }
-  std::printf("limited        %lld position clamps, %lld speed-limited, %lld accel-limited\n",
-              static_cast<long long>(stats.position_clamps),
-              static_cast<long long>(stats.velocity_limited),
-              static_cast<long long>(stats.acceleration_limited));
-  std::printf("safe stops     %lld%s%s\n", static_cast<long long>(stats.safe_stops),
-              cause == core::StopCause::kNone ? "" : " (",
-              cause == core::StopCause::kNone
-                  ? ""
-                  : (std::string(core::StopCauseName(cause)) + ")").c_str());
-  if (finish != core::BackendStatus::kOk) {
-    std::printf("warning: deactivating %s: %s\n", backend->description().c_str(),
-                std::string(core::BackendStatusName(finish)).c_str());
-  }
-  return player.phase() == core::PlayerPhase::kDone ? 0 : 1;
+  // 2. Backend, governor, player and summary.
+  BackendPlayOptions play;
+  play.backend = args.backend;
+  play.rate_hz = args.rate_hz;
+  play.realtime = args.realtime;
+  play.dry_run = args.dry_run;
+  play.force = args.force;
+  play.margin_rad = args.margin_rad;
+  play.watchdog_ms = args.watchdog_ms;
+  play.board_watchdog_ms = args.board_watchdog_ms;
+  play.hold_s = args.hold_s;
+  play.show_progress = !args.no_progress;
+  const BackendPlayResult result =
+      PlayOnBackend(model, robot_path, bound, config, spec, verdict.passed, play);
+  return result.done ? 0 : 1;
 }
 
 }  // namespace
