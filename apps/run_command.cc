@@ -23,6 +23,7 @@
 #include "apps/commands.h"
 #include "apps/render_support.h"
 #include "apps/robot_options.h"
+#include "apps/run_backends.h"
 #include "core/backend/governor.h"
 #include "core/backend/player.h"
 #include "core/behaviour/clip.h"
@@ -62,7 +63,7 @@ struct RunArgs {
   std::vector<std::string> still;
   bool no_video = false;
   int jobs = 1;
-  std::string backend;
+  RunBackendArgs backends;
   bool no_progress = false;
 };
 
@@ -191,12 +192,7 @@ struct FaceTrack {
 
 int RunScenario(const RunArgs& args) {
   const auto run_start = Clock::now();
-  if (!args.backend.empty()) {
-    throw std::invalid_argument(
-        "--backend: streaming a scenario's timeline to hardware is not available yet; play the "
-        "body track with `rehearse play OUTDIR/trajectory.csv --backend " +
-        args.backend + "`");
-  }
+  const RunBackendPlan backend_plan = PlanRunBackends(args.backends);
   std::optional<double> still_time;
   if (!args.still.empty()) {
     try {
@@ -678,9 +674,10 @@ int RunScenario(const RunArgs& args) {
   if (played) core::WriteTrajectoryCsv(*played, trajectory_path);
   // The head's servo track on the timeline clock, neutral outside the face cues.
   std::string face_path;
+  core::JointTrajectory face_servos;
   if (head != nullptr) {
     face_path = (out / "face_trajectory.csv").string();
-    core::JointTrajectory servos;
+    core::JointTrajectory& servos = face_servos;
     servos.joint_names = head->position_names();
     const int frames = static_cast<int>(std::floor(timeline.duration_s * scenario.control_hz)) + 1;
     servos.positions.resize(frames, static_cast<Eigen::Index>(servos.joint_names.size()));
@@ -691,6 +688,18 @@ int RunScenario(const RunArgs& args) {
     core::WriteTrajectoryCsv(servos, face_path);
   }
   sim::WriteWav(speech_path, audio.samples, audio.sample_rate_hz);
+
+  // --backend / --face-backend: the same tracks through the governor on devices.
+  nlohmann::json backends_json = nlohmann::json::array();
+  if (backend_plan.any()) {
+    const auto backends_start = Clock::now();
+    const RunTracks tracks{body, scenario.body_urdf, &timeline.body, shown_with_violations.empty(),
+                           head, scenario.head_urdf, &face_servos};
+    backends_json = StreamRunToBackends(backend_plan, args.backends, tracks, safety, scenario.path,
+                                        progress_on);
+    timings["backends_s"] = SecondsSince(backends_start);
+    t0 += Clock::now() - backends_start;  // the write stage's time without the streaming
+  }
 
   json turns = json::array();
   for (size_t i = 0; i < num_turns; ++i) {
@@ -740,6 +749,7 @@ int RunScenario(const RunArgs& args) {
       {"notes", timeline.notes},
       {"events", timeline.events.size()},
       {"playback", playback},
+      {"backends", backends_json},
       {"face", face_json},
       {"video",
        {{"path", args.no_video ? "" : video_path},
@@ -763,6 +773,9 @@ int RunScenario(const RunArgs& args) {
               played ? (", " + trajectory_path).c_str() : "", speech_path.c_str());
   std::printf("done in %.2f s\n", SecondsSince(run_start));
   std::printf("%s\n", args.no_video ? report_path.c_str() : video_path.c_str());
+  for (const nlohmann::json& b : backends_json) {
+    if (!b["finished"].get<bool>()) return 1;  // a device's play ended in a safe stop
+  }
   return 0;
 }
 
@@ -786,12 +799,11 @@ void AddRunCommand(CLI::App& app) {
                    "Also write a PNG of the frame at time T (s): --still T [PATH] (default "
                    "OUTDIR/still.png)")
       ->expected(1, 2);
-  command->add_flag("--no-video", args->no_video, "Do not render or encode the MP4");
+  command->add_flag("--no-video,--no-render", args->no_video, "Do not render or encode the MP4");
   command->add_option("--jobs", args->jobs, "Threads for the safety gate")
       ->default_val(1)
       ->check(CLI::Range(1, 64));
-  command->add_option("--backend", args->backend,
-                      "Also stream the body track to a backend (not available yet)");
+  AddRunBackendFlags(*command, args->backends);
   command->add_flag("--no-progress", args->no_progress, "No progress bars or progress lines");
   command->callback([args] {
     SetSelected([args] { return ReportErrors([args] { return RunScenario(*args); }); });
