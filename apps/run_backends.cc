@@ -29,7 +29,8 @@ nlohmann::json ResultJson(const std::string& track, const std::string& backend,
           {"rms_jitter_ms", r.rms_jitter_s * 1e3},
           {"faults", r.faults},
           {"safe_stops", r.safe_stops},
-          {"stop_cause", r.stop_cause}};
+          {"stop_cause", r.stop_cause},
+          {"refused", r.refused}};
 }
 
 }  // namespace
@@ -143,12 +144,24 @@ nlohmann::json StreamRunToBackends(const RunBackendPlan& plan, const RunBackendA
                      {},
                      {}});
   }
-  for (const Track& t : plays) {
-    if (t.play->refused()) {
-      throw std::runtime_error("--backend: the " + t.name +
-                               " track failed the safety gate; nothing was streamed (--force "
-                               "streams it within the governor's limits)");
+  // A track refused by its gate streams nothing, neither does the other one.
+  nlohmann::json report = nlohmann::json::array();
+  bool refused = false;
+  for (const Track& t : plays) refused = refused || t.play->refused();
+  if (refused) {
+    for (const Track& t : plays) {
+      if (t.play->refused()) {
+        std::printf(
+            "refused: the %s track failed the safety gate; nothing is streamed (--force "
+            "streams it within the governor's limits)\n",
+            t.name.c_str());
+      }
+      nlohmann::json entry = ResultJson(t.name, t.backend, BackendPlayResult{});
+      entry["refused"] = t.play->refused();
+      report.push_back(std::move(entry));
     }
+    std::fflush(stdout);
+    return report;
   }
   for (const Track& t : plays) {
     if (!(t.name == "body" ? tracks.body_passed : face_passed)) {
@@ -169,7 +182,6 @@ nlohmann::json StreamRunToBackends(const RunBackendPlan& plan, const RunBackendA
     for (Track& t : plays) threads.emplace_back([&t] { t.play->Run(false); });
     for (std::thread& thread : threads) thread.join();
   }
-  nlohmann::json report = nlohmann::json::array();
   for (Track& t : plays) {
     t.result = t.play->Finish(&t.summary);
     std::printf("\n%s on %s:\n%s", t.name.c_str(), t.backend.c_str(), t.summary.c_str());

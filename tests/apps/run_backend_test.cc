@@ -1,0 +1,256 @@
+// `rehearse run --backend / --face-backend`: a scenario's tracks streamed through the governor
+// to the real emulators (`rehearse emulate joints` on UDP loopback, `rehearse emulate face` on a
+// pty), as a user runs them. Every child is bounded in time and killed at the end.
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace rehearse::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string Binary() { return std::string(REHEARSE_BINARY_DIR) + "/bin/rehearse"; }
+std::string Scenario(const std::string& name) {
+  return (fs::path(REHEARSE_ASSET_DIR).parent_path() / "scenarios" / name).string();
+}
+
+// A child process with its stdout and stderr on one pipe.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], STDOUT_FILENO);
+      ::dup2(fds[1], STDERR_FILENO);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // Reads output until `pattern` matches or `timeout_ms` passes; returns the match's group 1.
+  std::string WaitFor(const std::regex& pattern, int timeout_ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    std::smatch match;
+    while (!std::regex_search(output_, match, pattern)) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0 || !ReadSome(static_cast<int>(left))) return "";
+    }
+    return match.size() > 1 ? match[1].str() : match[0].str();
+  }
+  void Signal(int signal_number) { ::kill(pid_, signal_number); }
+  // Waits for exit (killing it after timeout_ms) and returns its exit code (-1 if killed).
+  int Wait(int timeout_ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    int status = 0;
+    while (::waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        reaped_ = true;
+        return -1;
+      }
+      ReadSome(10);
+    }
+    reaped_ = true;
+    while (ReadSome(0)) {
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  const std::string& output() const { return output_; }
+
+ private:
+  bool ReadSome(int timeout_ms) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return false;
+    std::array<char, 4096> buffer{};
+    const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
+    if (n <= 0) return false;
+    output_.append(buffer.data(), static_cast<size_t>(n));
+    return true;
+  }
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool reaped_ = false;
+  std::string output_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+RunResult Rehearse(const std::vector<std::string>& args, int timeout_ms = 60000) {
+  std::vector<std::string> argv = {Binary()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Child child(argv);
+  RunResult run;
+  run.exit_code = child.Wait(timeout_ms);
+  run.output = child.output();
+  return run;
+}
+
+class RunBackendTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / "run_backend_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  nlohmann::json Report() const {
+    std::ifstream in(dir_ / "report.json");
+    return nlohmann::json::parse(in);
+  }
+  fs::path dir_;
+};
+
+TEST_F(RunBackendTest, BodyAndFaceStreamAtOnceToTheEmulatorsBesidesTheFiles) {
+  Child joints({Binary(), "emulate", "joints", "--listen", "127.0.0.1:0"});
+  const std::string port =
+      joints.WaitFor(std::regex("listening on udp://127\\.0\\.0\\.1:([0-9]+)"), 20000);
+  ASSERT_FALSE(port.empty()) << joints.output();
+  Child face({Binary(), "emulate", "face", "--pty"});
+  const std::string pty = face.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 20000);
+  ASSERT_FALSE(pty.empty()) << face.output();
+  ASSERT_FALSE(face.WaitFor(std::regex("Ctrl-C stops"), 5000).empty());
+  // The consoling scenario: the humanoid with the head on its neck. Its face track steps from
+  // neutral to the first frame of its cue (the gate's velocity check fails there), so --force;
+  // the governor limits it on the way to the board. The watchdogs keep a margin over a loaded
+  // machine's stalls of one process (see play_command_test.cc).
+  const RunResult run =
+      Rehearse({"run", Scenario("consoling.yaml"), "-o", dir_.string(), "--no-render",
+                "--no-progress", "--backend", "udp://127.0.0.1:" + port, "--face-backend",
+                "serial:" + pty, "--force", "--watchdog-ms", "1000", "--board-watchdog-ms", "1000"},
+               120000);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output,
+              HasSubstr("body: playing on udp://127.0.0.1:" + port + " at 500 Hz in real time"));
+  EXPECT_THAT(run.output, HasSubstr("face: playing on serial:" + pty + " at 100 Hz in real time"));
+  EXPECT_THAT(run.output, HasSubstr("safety gate: FAIL: joint_velocity"));
+  EXPECT_THAT(run.output, HasSubstr("warning: streaming the face track that failed the gate"));
+  EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies, 0 missing"));
+  EXPECT_THAT(run.output, ::testing::ContainsRegex("face link +[1-9][0-9]* telemetry, 0 CRC"));
+  // The video is not made, the files are, and the report's path is the last line.
+  EXPECT_FALSE(fs::exists(dir_ / "video.mp4"));
+  EXPECT_TRUE(fs::exists(dir_ / "face_trajectory.csv"));
+  EXPECT_THAT(run.output, HasSubstr((dir_ / "report.json").string() + "\n"));
+  const nlohmann::json backends = Report()["backends"];
+  ASSERT_EQ(backends.size(), 2u) << backends.dump();
+  int64_t face_sent = 0;
+  for (const nlohmann::json& b : backends) {
+    EXPECT_TRUE(b["finished"].get<bool>()) << b.dump();
+    EXPECT_EQ(b["safe_stops"].get<int64_t>(), 0) << b.dump();
+    EXPECT_FALSE(b["refused"].get<bool>());
+    // Every motion frame of the 12.5-s timeline was played (control_hz 100).
+    EXPECT_GE(b["frames_played"].get<int>(), 1250) << b.dump();
+    if (b["track"] == "face") face_sent = b["frames_sent"].get<int64_t>();
+  }
+  EXPECT_EQ(backends[0]["track"], "body");
+  EXPECT_EQ(backends[0]["backend"], "udp://127.0.0.1:" + port);
+  EXPECT_GT(backends[0]["frames_sent"].get<int64_t>(), 5000);  // 500 Hz for 12.5 s and more
+  EXPECT_GT(face_sent, 1250);
+  // The devices saw those frames: the board accepted every SET_TARGETS (and the CONFIG
+  // records and heartbeats), the joint emulator answered commands.
+  face.Signal(SIGTERM);
+  EXPECT_EQ(face.Wait(5000), 0);
+  std::smatch board;
+  ASSERT_TRUE(std::regex_search(face.output(), board,
+                                std::regex("host frames ([0-9]+) accepted, 0 CRC errors")))
+      << face.output();
+  EXPECT_GE(std::stoll(board[1]), face_sent + 26);
+  joints.Signal(SIGTERM);
+  EXPECT_EQ(joints.Wait(5000), 0);
+  EXPECT_THAT(joints.output(), ::testing::ContainsRegex("stopped: [1-9][0-9]* commands"));
+}
+
+TEST_F(RunBackendTest, AFailingFaceTrackIsRefusedWithoutForceAndNothingIsStreamed) {
+  // A dry run: nothing would be opened anyway; the refusal comes before.
+  const RunResult run =
+      Rehearse({"run", Scenario("consoling.yaml"), "-o", dir_.string(), "--no-render",
+                "--no-progress", "--face-backend", "serial:/dev/null", "--backend-dry-run"},
+               120000);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("refused: the face track failed the safety gate"));
+  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("playing on")));
+  const nlohmann::json backends = Report()["backends"];
+  ASSERT_EQ(backends.size(), 1u);
+  EXPECT_TRUE(backends[0]["refused"].get<bool>());
+  EXPECT_FALSE(backends[0]["finished"].get<bool>());
+}
+
+TEST_F(RunBackendTest, TheBodyTrackOnSimAndADryRunOfAJointController) {
+  const RunResult sim = Rehearse(
+      {"run", "-o", dir_.string(), "--no-render", "--no-progress", "--backend", "sim"}, 120000);
+  EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_THAT(sim.output, HasSubstr("body track: humanoid58, 1001 frames, 10.00 s; safety gate: "
+                                    "pass (every turn's motion)"));
+  EXPECT_THAT(sim.output, HasSubstr("body: playing on sim at 500 Hz (faster than real time)"));
+  EXPECT_THAT(sim.output, HasSubstr("done: 1001/1001 motion frames"));
+  const RunResult dry = Rehearse({"run", "-o", dir_.string(), "--no-render", "--no-progress",
+                                  "--backend", "udp://127.0.0.1:9", "--backend-dry-run"},
+                                 120000);
+  EXPECT_EQ(dry.exit_code, 0) << dry.output;
+  EXPECT_THAT(dry.output, HasSubstr("body: playing on a dry run of udp://127.0.0.1:9 at 500 Hz"));
+  EXPECT_EQ(Report()["backends"][0]["frames_played"].get<int>(), 1001);
+}
+
+TEST_F(RunBackendTest, BadBackendFlagsAreUsageErrors) {
+  const RunResult bad = Rehearse({"run", "--backend", "tcp://x:1", "-o", dir_.string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("--backend: expected sim, udp://HOST:PORT, "
+                                    "serial:PATH[?baud=N] or maestro:PATH[?baud=N], found "
+                                    "'tcp://x:1'"));
+  const RunResult twice = Rehearse({"run", "--backend", "serial:/dev/a", "--face-backend",
+                                    "maestro:/dev/b", "-o", dir_.string()});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_THAT(twice.output, HasSubstr("--face-backend: the face track already goes to --backend "
+                                      "serial:/dev/a"));
+  const RunResult devices =
+      Rehearse({"run", "--face-backend", "maestro:/dev/b?devices=300", "-o", dir_.string()});
+  EXPECT_EQ(devices.exit_code, 2);
+  EXPECT_THAT(devices.output, HasSubstr("--face-backend: device 'maestro:/dev/b?devices=300'"));
+  // The default scenario has no head: a face device is refused, naming the scenario.
+  const RunResult no_head = Rehearse(
+      {"run", "--face-backend", "sim", "--no-render", "--no-progress", "-o", dir_.string()},
+      120000);
+  EXPECT_EQ(no_head.exit_code, 2);
+  EXPECT_THAT(no_head.output, HasSubstr("default.yaml: sim: the scenario has no face track"));
+}
+
+}  // namespace
+}  // namespace rehearse::apps
