@@ -287,12 +287,13 @@ TEST_F(RunCommandTest, MapsTheFaceOntoTheHeadMountedOnTheHumanoid) {
   EXPECT_EQ(sim::ReadPng((out / "still.png").string()).width, 160);
 }
 
-TEST_F(RunCommandTest, BackendIsRefusedClearly) {
+// --backend itself is tested in run_backend_test.cc; here: nobody listening is a clear error.
+TEST_F(RunCommandTest, BackendWithoutADeviceIsAClearError) {
   WriteText(dir_ / "tiny.yaml", kTinyScenario);
   const CommandRun run = Rehearse("run " + (dir_ / "tiny.yaml").string() + " -o " +
                                   (dir_ / "out").string() + " --backend udp://127.0.0.1:9");
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("not available yet"));
+  EXPECT_THAT(run.output, HasSubstr("cannot start udp://127.0.0.1:9"));
 }
 
 }  // namespace
