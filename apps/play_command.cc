@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/retarget_options.h"
 #include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/backend/echo_backend.h"
@@ -82,6 +83,7 @@ struct PlayArgs {
   bool dry_run = false;
   bool force = false;
   std::string config;
+  RetargetFlags retarget;
   std::vector<std::string> checks;
   double margin_rad = 0.02;
   double watchdog_ms = 100.0;
@@ -230,10 +232,7 @@ int64_t FaultCount(const core::GovernorStats& g, const hardware::UdpJointBackend
 
 int RunPlay(const PlayArgs& args) {
   const BackendKind kind = ParseBackend(args.backend);
-  std::string extension = std::filesystem::path(args.motion).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const bool human = extension == ".npy" || extension == ".bvh";
+  const bool human = IsHumanMotionPath(args.motion);
   core::SafetyConfig config;
   if (!args.config.empty()) config = core::LoadSafetyConfig(args.config);
 
@@ -261,15 +260,12 @@ int RunPlay(const PlayArgs& args) {
     throw std::runtime_error((args.config.empty() ? "safety config" : args.config) + ": " +
                              e.what());
   }
-  // Human motion is retargeted first, with the robot's retarget.yaml and the defaults of
-  // `rehearse retarget` (which has the flags to tune it; its output CSV plays here too).
+  // Human motion is retargeted first, with the retargeting flags of `rehearse retarget`.
   if (human) {
-    const std::string retarget_path =
-        (std::filesystem::path(robot_path).parent_path() / "retarget.yaml").string();
-    const core::RetargetConfig retarget = core::LoadRetargetConfig(retarget_path, model);
-    const core::HumanMotion motion = core::ReadHumanMotion(args.motion);
-    core::RetargetResult result =
-        core::Retarget(motion, model, retarget, core::DetectJointMap(motion.skeleton), {});
+    const core::RetargetConfig retarget = args.retarget.LoadConfig(robot_path, model);
+    const core::HumanMotion motion = args.retarget.ReadMotion(args.motion);
+    core::RetargetResult result = core::Retarget(motion, model, retarget, args.retarget.Map(motion),
+                                                 args.retarget.Options(model, config));
     std::printf("%s: retargeted: %s\n", args.motion.c_str(), RetargetSummary(result).c_str());
     read_trajectory = std::move(result.trajectory);
   }
@@ -491,7 +487,7 @@ void AddPlayCommand(CLI::App& app) {
       ->add_option("MOTION", args->motion,
                    "Joint trajectory (.csv or .json; for the face: a servo trajectory as "
                    "rehearse face -o writes), a human motion (.npy or .bvh; retargeted first "
-                   "as rehearse retarget does with its defaults), or a blendshape CSV (Live "
+                   "as rehearse retarget does, with the same flags), or a blendshape CSV (Live "
                    "Link Face or plain; mapped to the head's servos first)")
       ->required();
   command
@@ -519,6 +515,7 @@ void AddPlayCommand(CLI::App& app) {
                     "Run the gate, governor and player without opening the device");
   command->add_flag("--force", args->force, "Play even when the motion fails the safety gate");
   command->add_option("--config", args->config, "Safety parameters YAML (see validate)");
+  args->retarget.Add(command, "For .npy/.bvh motions: ");
   command->add_option("--checks", args->checks, "Only these gate checks (comma-separated)")
       ->delimiter(',')
       ->allow_extra_args(false);

@@ -3,16 +3,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "apps/retarget_options.h"
 #include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/common/atomic_file.h"
 #include "core/motion/retarget.h"
+#include "core/safety/safety_config.h"
 
 namespace rehearse::apps {
 namespace {
@@ -23,35 +24,20 @@ struct RetargetArgs {
   std::string report;
   std::string robot = DefaultRobotPath();
   RobotFlags robot_flags;
-  std::string retarget_config;
-  std::string joint_map;
-  double fps = 0.0;
-  double npy_fps = 20.0;
-  int sample = 0;
-  double bvh_scale = 0.0;
-  bool no_ga = false;
-  double speed_limit = 0.95;
-  std::optional<uint64_t> seed;
+  std::string safety_config;
+  RetargetFlags retarget;
 };
 
 int RunRetarget(const RetargetArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const core::LoadedRobot loaded = args.robot_flags.Load(args.robot);
   const core::RobotModel& model = *loaded.model;
-  const std::string config_path =
-      args.retarget_config.empty()
-          ? (std::filesystem::path(args.robot).parent_path() / "retarget.yaml").string()
-          : args.retarget_config;
-  core::RetargetConfig config = core::LoadRetargetConfig(config_path, model);
-  if (args.no_ga) config.ga.enabled = false;
-  if (args.seed) config.seed = *args.seed;
-  const core::HumanMotion motion =
-      core::ReadHumanMotion(args.input, args.npy_fps, args.sample, args.bvh_scale);
-  const core::JointMap map = args.joint_map.empty() ? core::DetectJointMap(motion.skeleton)
-                                                    : core::LoadJointMap(args.joint_map);
-  core::RetargetOptions options;
-  options.fps = args.fps;
-  options.speed_limit_fraction = args.speed_limit;
+  const core::RetargetConfig config = args.retarget.LoadConfig(args.robot, model);
+  const core::HumanMotion motion = args.retarget.ReadMotion(args.input);
+  const core::JointMap map = args.retarget.Map(motion);
+  core::SafetyConfig safety;
+  if (!args.safety_config.empty()) safety = core::LoadSafetyConfig(args.safety_config);
+  const core::RetargetOptions options = args.retarget.Options(model, safety);
   const core::RetargetResult result = core::Retarget(motion, model, config, map, options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -99,33 +85,10 @@ void AddRetargetCommand(CLI::App& app) {
   command->add_option("--report", args->report, "JSON report (segments, errors, timings)");
   command->add_option("--robot", args->robot, "Robot URDF")->default_str(args->robot);
   args->robot_flags.Add(command);
-  command->add_option("--retarget-config", args->retarget_config,
-                      "Retargeting YAML (default: retarget.yaml beside the URDF)");
-  command->add_option("--joint-map", args->joint_map,
-                      "YAML map from key points to skeleton joints (default: the built-in "
-                      "humanml3d or cmu map that fits)");
-  command->add_option("--fps", args->fps, "Output frame rate (default: the input's)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--npy-fps", args->npy_fps, "Frame rate of an .npy input")
-      ->default_val(20.0)
-      ->check(CLI::PositiveNumber);
-  command->add_option("--sample", args->sample, "Sample of a (B, 22, 3, T) batch")
-      ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--bvh-scale", args->bvh_scale,
-                   "Metres per BVH unit (default: detected from the skeleton's height)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_flag("--no-ga", args->no_ga,
-                    "Skip the genetic local search after the IK (retarget.yaml 'ga:')");
-  command
-      ->add_option("--speed-limit", args->speed_limit,
-                   "Final joint-speed pass: keep every joint within this fraction of its URDF "
-                   "velocity limit (0: off)")
-      ->default_val(0.95)
-      ->check(CLI::Range(0.0, 1.0));
-  command->add_option("--seed", args->seed,
-                      "Seed of the genetic local search (default: retarget.yaml 'seed:')");
+  args->retarget.Add(command);
+  command->add_option("--config", args->safety_config,
+                      "Safety parameters YAML whose joint_acceleration limits the output keeps "
+                      "(default: the gate's defaults, assets/config/safety.yaml)");
   command->callback([args] {
     SetSelected([args] { return ReportErrors([args] { return RunRetarget(*args); }); });
   });

@@ -39,6 +39,12 @@ void PrintRetargetFigures(const core::RetargetResult& result) {
     std::printf("joint-speed pass: nothing to limit (worst step %.2fx the allowed speed)\n",
                 result.speed_limit.worst_ratio);
   }
+  if (result.motion_limit_run && result.motion_limit.joints.empty()) {
+    std::printf(
+        "acceleration pass: nothing to change (worst acceleration %.2fx, speed %.2fx the limit)\n",
+        result.motion_limit.worst_acceleration_ratio_before,
+        result.motion_limit.worst_speed_ratio_before);
+  }
 }
 
 nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
@@ -56,25 +62,36 @@ nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
                       {"mean_f_before", result.ga.mean_f_before[s]},
                       {"mean_f_after", result.ga.mean_f_after[s]}});
   }
-  return {{"segments", std::move(segments)},
-          {"output_frames", result.trajectory.num_frames()},
-          {"mean_error_m", result.mean_error_m},
-          {"max_error_m", result.max_error_m},
-          {"ik_mean_error_m", result.ik_mean_error_m},
-          {"ik_max_error_m", result.ik_max_error_m},
-          {"ga",
-           {{"enabled", result.ga.enabled},
-            {"seed", result.ga.seed},
-            {"stages", std::move(stages)},
-            {"frames_searched", result.ga.frames_searched},
-            {"mean_rounds", result.ga.mean_rounds},
-            {"evaluations", result.ga.evaluations}}},
-          {"speed_limit",
-           {{"frames_limited", result.speed_limit.frames_limited},
-            {"values_limited", result.speed_limit.values_limited},
-            {"worst_ratio", result.speed_limit.worst_ratio},
-            {"joints", result.speed_limit.joints}}},
-          {"notes", result.notes}};
+  return {
+      {"segments", std::move(segments)},
+      {"output_frames", result.trajectory.num_frames()},
+      {"mean_error_m", result.mean_error_m},
+      {"max_error_m", result.max_error_m},
+      {"ik_mean_error_m", result.ik_mean_error_m},
+      {"ik_max_error_m", result.ik_max_error_m},
+      {"ga",
+       {{"enabled", result.ga.enabled},
+        {"seed", result.ga.seed},
+        {"stages", std::move(stages)},
+        {"frames_searched", result.ga.frames_searched},
+        {"mean_rounds", result.ga.mean_rounds},
+        {"evaluations", result.ga.evaluations}}},
+      {"speed_limit",
+       {{"frames_limited", result.speed_limit.frames_limited},
+        {"values_limited", result.speed_limit.values_limited},
+        {"worst_ratio", result.speed_limit.worst_ratio},
+        {"joints", result.speed_limit.joints}}},
+      {"acceleration_limit",
+       {{"run", result.motion_limit_run},
+        {"joints", result.motion_limit.joints},
+        {"frames_changed", result.motion_limit.frames_changed},
+        {"max_change", result.motion_limit.max_change},
+        {"worst_acceleration_ratio_before", result.motion_limit.worst_acceleration_ratio_before},
+        {"worst_acceleration_ratio_after", result.motion_limit.worst_acceleration_ratio_after},
+        {"worst_speed_ratio_before", result.motion_limit.worst_speed_ratio_before},
+        {"worst_speed_ratio_after", result.motion_limit.worst_speed_ratio_after},
+        {"columns_shrunk", result.motion_limit.columns_shrunk}}},
+      {"notes", result.notes}};
 }
 
 std::string RetargetSummary(const core::RetargetResult& result) {
@@ -90,6 +107,9 @@ std::string RetargetSummary(const core::RetargetResult& result) {
   }
   if (result.speed_limit.frames_limited > 0) {
     line += ", speed-limited " + std::to_string(result.speed_limit.frames_limited) + " fr";
+  }
+  if (!result.motion_limit.joints.empty()) {
+    line += ", accel-limited " + std::to_string(result.motion_limit.frames_changed) + " fr";
   }
   return line;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/retarget_options.h"
 #include "apps/retarget_report.h"
 #include "apps/robot_options.h"
 #include "core/common/atomic_file.h"
@@ -41,34 +42,18 @@ struct ValidateArgs {
   bool list_checks = false;
   bool no_progress = false;
   // Human motion inputs (.npy, .bvh): retargeted first, with the options of `rehearse retarget`.
-  std::string retarget_config;
-  std::string joint_map;
-  double fps = 0.0;
-  double npy_fps = 20.0;
-  int sample = 0;
-  double bvh_scale = 0.0;
-  bool no_ga = false;
-  std::optional<uint64_t> seed;
+  RetargetFlags retarget;
 };
-
-bool IsHumanMotion(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".npy" || ext == ".bvh";
-}
 
 // Retargets a human motion file for the batch; other files are left to the trajectory readers.
 core::MotionConverter HumanMotionConverter(const ValidateArgs& args, const core::RobotModel& model,
-                                           std::shared_ptr<const core::RetargetConfig> config) {
-  return [&args, &model, config](const std::string& path) -> std::optional<core::ConvertedMotion> {
-    if (!IsHumanMotion(path)) return std::nullopt;
-    const core::HumanMotion motion =
-        core::ReadHumanMotion(path, args.npy_fps, args.sample, args.bvh_scale);
-    const core::JointMap map = args.joint_map.empty() ? core::DetectJointMap(motion.skeleton)
-                                                      : core::LoadJointMap(args.joint_map);
-    core::RetargetOptions options;
-    options.fps = args.fps;
+                                           std::shared_ptr<const core::RetargetConfig> config,
+                                           core::RetargetOptions options) {
+  return [&args, &model, config,
+          options](const std::string& path) -> std::optional<core::ConvertedMotion> {
+    if (!IsHumanMotionPath(path)) return std::nullopt;
+    const core::HumanMotion motion = args.retarget.ReadMotion(path);
+    const core::JointMap map = args.retarget.Map(motion);
     core::RetargetResult result = core::Retarget(motion, model, *config, map, options);
     nlohmann::json figures = RetargetFiguresJson(result);
     figures["joint_map"] = map.name;
@@ -160,16 +145,10 @@ int RunValidate(const ValidateArgs& args) {
   }
   // The retargeting config is read once, and only when some input is human motion.
   core::MotionConverter converter;
-  if (std::any_of(files.begin(), files.end(), IsHumanMotion)) {
-    const std::string config_path =
-        args.retarget_config.empty()
-            ? (std::filesystem::path(args.robot).parent_path() / "retarget.yaml").string()
-            : args.retarget_config;
+  if (std::any_of(files.begin(), files.end(), IsHumanMotionPath)) {
     auto retarget =
-        std::make_shared<core::RetargetConfig>(core::LoadRetargetConfig(config_path, model));
-    if (args.no_ga) retarget->ga.enabled = false;
-    if (args.seed) retarget->seed = *args.seed;
-    converter = HumanMotionConverter(args, model, retarget);
+        std::make_shared<core::RetargetConfig>(args.retarget.LoadConfig(args.robot, model));
+    converter = HumanMotionConverter(args, model, retarget, args.retarget.Options(model, config));
   }
   const int jobs = args.jobs > 0
                        ? args.jobs
@@ -253,32 +232,7 @@ void AddValidateCommand(CLI::App& app) {
   command->add_flag("--list-checks", args->list_checks, "Print the check names and exit");
   command->add_flag("--no-progress", args->no_progress, "Never draw the progress bar");
   // Human motion inputs.
-  command->add_option("--retarget-config", args->retarget_config,
-                      "For .npy/.bvh inputs: retargeting YAML (default: retarget.yaml beside the "
-                      "URDF)");
-  command->add_option("--joint-map", args->joint_map,
-                      "For .npy/.bvh inputs: YAML map from key points to skeleton joints "
-                      "(default: the built-in map that fits)");
-  command
-      ->add_option("--fps", args->fps,
-                   "For .npy/.bvh inputs: output frame rate (default: "
-                   "the input's)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_option("--npy-fps", args->npy_fps, "Frame rate of .npy inputs")
-      ->default_val(20.0)
-      ->check(CLI::PositiveNumber);
-  command->add_option("--sample", args->sample, "Sample of (B, 22, 3, T) .npy batches")
-      ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--bvh-scale", args->bvh_scale,
-                   "Metres per BVH unit (default: detected from the skeleton's height)")
-      ->check(CLI::NonNegativeNumber);
-  command->add_flag("--no-ga", args->no_ga,
-                    "For .npy/.bvh inputs: skip the genetic local search after the IK");
-  command->add_option("--seed", args->seed,
-                      "For .npy/.bvh inputs: seed of the genetic local search (default: the "
-                      "retargeting YAML's)");
+  args->retarget.Add(command, "For .npy/.bvh inputs: ");
   command->callback([args] {
     SetSelected([args] { return ReportErrors([args] { return RunValidate(*args); }); });
   });

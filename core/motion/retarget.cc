@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -67,6 +68,51 @@ JointTrajectory Resample(const JointTrajectory& in, double fps) {
   return out;
 }
 
+// The heading the base follows: the hips' yaw unwrapped, smoothed over
+// options.base_heading_smoothing_s and brought within the base yaw rate and acceleration
+// limits (LimitJointMotion). The hip line swings with every step, twist and throw (on
+// HumanML3D 012314 it turns at up to ±6.7 rad/s for a tenth of a second while the walker
+// throws); the base must not: the whole robot would be yanked around its vertical axis. What
+// the base does not turn, the waist takes up (the key points are turned by the difference).
+std::vector<double> BaseHeading(const std::vector<double>& yaw, double fps,
+                                const RetargetOptions& options, std::vector<std::string>* notes) {
+  JointTrajectory track;
+  track.joint_names = {"base_yaw"};
+  track.positions.resize(static_cast<Eigen::Index>(yaw.size()), 1);
+  for (size_t f = 0; f < yaw.size(); ++f) {
+    double value = yaw[f];
+    if (f > 0) {
+      const double previous = track.positions(static_cast<Eigen::Index>(f - 1), 0);
+      value = previous + std::remainder(yaw[f] - previous, 2.0 * M_PI);
+    }
+    track.positions(static_cast<Eigen::Index>(f), 0) = value;
+    track.times_s.push_back(static_cast<double>(f) / fps);
+  }
+  if (options.base_heading_smoothing_s > 0.0) {
+    SmoothTrajectory(&track,
+                     static_cast<int>(std::lround(0.5 * options.base_heading_smoothing_s * fps)));
+  }
+  if (options.base_yaw_rate_limit_rad_s > 0.0 && options.base_yaw_acceleration_limit_rad_s2 > 0.0) {
+    MotionBounds bounds;
+    bounds.lower = Eigen::VectorXd::Constant(1, -std::numeric_limits<double>::infinity());
+    bounds.upper = Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
+    bounds.velocity = Eigen::VectorXd::Constant(1, options.base_yaw_rate_limit_rad_s);
+    bounds.acceleration = Eigen::VectorXd::Constant(1, options.base_yaw_acceleration_limit_rad_s2);
+    const MotionLimitReport report = LimitJointMotion(&track, bounds, 1.0);
+    if (!report.joints.empty()) {
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "base heading held to %.1f rad/s and %.0f rad/s^2 (the hips turned at up to "
+                    "%.1fx and %.1fx that); it moved by up to %.2f rad",
+                    options.base_yaw_rate_limit_rad_s, options.base_yaw_acceleration_limit_rad_s2,
+                    report.worst_speed_ratio_before, report.worst_acceleration_ratio_before,
+                    report.max_change);
+      notes->push_back(text);
+    }
+  }
+  return {track.positions.data(), track.positions.data() + track.positions.size()};
+}
+
 }  // namespace
 
 HumanMotion ReadHumanMotion(const std::string& path, double npy_fps, int sample, double bvh_scale) {
@@ -108,6 +154,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   }
   RetargetResult result;
   result.segments = ClassifyGait(root_xy, yaw, motion.fps, options.gait);
+  const std::vector<double> heading = BaseHeading(yaw, motion.fps, options, &result.notes);
 
   // Base per frame: held still through a standing segment (a fixed stance), following the
   // pelvis path while walking or turning. A moving segment carries on from where the base
@@ -123,7 +170,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       const BasePose& before = bases[first - 1];
       const Eigen::Matrix3d R = before.orientation.toRotationMatrix();
       start_xy = before.position_m.head<2>();
-      offset_yaw = std::atan2(R(1, 0), R(0, 0)) - yaw[first];
+      offset_yaw = std::atan2(R(1, 0), R(0, 0)) - heading[first];
     }
     const Eigen::Rotation2Dd turn(offset_yaw);
     for (int f = segment.first_frame; f <= segment.last_frame; ++f) {
@@ -132,7 +179,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       BasePose& base = bases[static_cast<size_t>(f)];
       base.position_m << start_xy + turn * (root_xy[source] - root_xy[first]),
           options.standing_root_height_m;
-      base.orientation = Eigen::AngleAxisd(yaw[source] + offset_yaw, Eigen::Vector3d::UnitZ());
+      base.orientation = Eigen::AngleAxisd(heading[source] + offset_yaw, Eigen::Vector3d::UnitZ());
     }
   }
   bool moving = false;
@@ -302,6 +349,31 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   if (options.smoothing_s > 0.0) {
     SmoothTrajectory(&out, static_cast<int>(std::lround(0.5 * options.smoothing_s * motion.fps)));
   }
+  if (options.acceleration_limits.size() > 0) {
+    if (options.acceleration_limits.size() != model.num_positions()) {
+      throw std::invalid_argument(
+          "Retarget: " + std::to_string(model.num_positions()) + " coordinates but " +
+          std::to_string(options.acceleration_limits.size()) + " acceleration limits");
+    }
+    MotionBounds bounds{model.lower_limits(), model.upper_limits(), model.velocity_limits(),
+                        options.acceleration_limits};
+    result.motion_limit = LimitJointMotion(&out, bounds, options.motion_limit_fraction);
+    result.motion_limit_run = true;
+    const MotionLimitReport& limited = result.motion_limit;
+    if (!limited.joints.empty()) {
+      std::string joints;
+      for (const std::string& j : limited.joints) joints += (joints.empty() ? "" : ", ") + j;
+      char text[240];
+      std::snprintf(text, sizeof(text),
+                    "acceleration pass re-solved %zu joint track(s), %d frame(s) changed by up "
+                    "to %.3f rad: worst acceleration %.2f -> %.2f x the limit, speed %.2f -> "
+                    "%.2f x: ",
+                    limited.joints.size(), limited.frames_changed, limited.max_change,
+                    limited.worst_acceleration_ratio_before, limited.worst_acceleration_ratio_after,
+                    limited.worst_speed_ratio_before, limited.worst_speed_ratio_after);
+      result.notes.push_back(text + joints);
+    }
+  }
 
   // Marker errors of the output as written.
   double sum_error = 0.0;
@@ -320,6 +392,23 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   out.base_poses = std::move(bases);
   if (options.fps > 0.0 && std::abs(options.fps - motion.fps) > 1e-9) {
     out = Resample(out, options.fps);
+    if (result.motion_limit_run) {
+      // Linear interpolation turns speed changes into steps at the input frames: the output
+      // rate needs its own pass.
+      MotionBounds bounds{model.lower_limits(), model.upper_limits(), model.velocity_limits(),
+                          options.acceleration_limits};
+      const MotionLimitReport resampled =
+          LimitJointMotion(&out, bounds, options.motion_limit_fraction);
+      if (!resampled.joints.empty()) {
+        char text[160];
+        std::snprintf(text, sizeof(text),
+                      "acceleration pass at the output rate re-solved %zu joint track(s): worst "
+                      "acceleration %.2f -> %.2f x the limit",
+                      resampled.joints.size(), resampled.worst_acceleration_ratio_before,
+                      resampled.worst_acceleration_ratio_after);
+        result.notes.push_back(text);
+      }
+    }
   }
   return result;
 }

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/motion/acceleration_limit.h"
 #include "core/motion/gait.h"
 #include "core/motion/human_motion.h"
 #include "core/motion/shape_adaptation.h"
@@ -37,6 +38,21 @@ struct RetargetOptions {
   /// The final joint-speed pass (LimitJointSpeed) keeps every coordinate within this fraction
   /// of its URDF velocity limit; 0 turns the pass off.
   double speed_limit_fraction = 0.95;
+  /// The base heading (the hips' yaw) is smoothed over this window (s; 0: off) and kept
+  /// within this yaw rate (rad/s) and yaw acceleration (rad/s²) (either 0: no limit), so that
+  /// the hip line's swing in a step or a throw does not spin the whole robot; the waist takes
+  /// up the rest of the hips' turn.
+  double base_heading_smoothing_s = 0.3;
+  double base_yaw_rate_limit_rad_s = 3.0;
+  double base_yaw_acceleration_limit_rad_s2 = 15.0;
+  /// Acceleration limits per coordinate of q (rad/s² or m/s²), normally the safety gate's
+  /// joint_acceleration limits (see JointAccelerationLimits). When given (size
+  /// num_positions()), a last pass (LimitJointMotion) replaces every joint track that exceeds
+  /// motion_limit_fraction of its URDF speed or of this acceleration by the closest track
+  /// within both and the position limits. Empty: no acceleration pass.
+  Eigen::VectorXd acceleration_limits;
+  /// The fraction of the speed and acceleration limits the last pass keeps to, in (0, 1].
+  double motion_limit_fraction = 0.9;
 };
 
 /// What the genetic local search did over a motion.
@@ -71,6 +87,9 @@ struct RetargetResult {
   GaSummary ga;
   /// What the final joint-speed pass changed (nothing when every step was within limits).
   SpeedLimitReport speed_limit;
+  /// What the final speed-and-acceleration pass changed (options.acceleration_limits).
+  bool motion_limit_run = false;
+  MotionLimitReport motion_limit;
   /// Remarks for the report (e.g. which gait the legs got).
   std::vector<std::string> notes;
 };

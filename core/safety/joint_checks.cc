@@ -83,18 +83,28 @@ CheckOutcome JointVelocityCheck::Run(const MotionInput& input) const {
   return outcome;
 }
 
+Eigen::VectorXd JointAccelerationLimits(const SafetyConfig::JointAcceleration& params,
+                                        const RobotModel& model) {
+  Eigen::VectorXd limits(model.num_positions());
+  for (int k = 0; k < model.num_positions(); ++k) {
+    const Joint& joint = model.joint(model.joint_of_q(k));
+    limits[k] =
+        OverrideOr(params.overrides, joint.name,
+                   IsPrismatic(model, k) ? params.default_limit_m_s2 : params.default_limit_rad_s2);
+  }
+  return limits;
+}
+
 CheckOutcome JointAccelerationCheck::Run(const MotionInput& input) const {
   const RobotModel& model = input.model;
   const BoundTrajectory& motion = input.motion;
   ViolationCollector collector(std::string(name()), "rad/s^2");
+  const Eigen::VectorXd limits = JointAccelerationLimits(params_, model);
   double max_ratio = 0.0;
   for (int k = 0; k < model.num_positions(); ++k) {
     const Joint& joint = model.joint(model.joint_of_q(k));
-    const bool prismatic = IsPrismatic(model, k);
-    const double limit =
-        OverrideOr(params_.overrides, joint.name,
-                   prismatic ? params_.default_limit_m_s2 : params_.default_limit_rad_s2);
-    const std::string unit = prismatic ? "m/s^2" : "rad/s^2";
+    const double limit = limits[k];
+    const std::string unit = IsPrismatic(model, k) ? "m/s^2" : "rad/s^2";
     for (int f = 1; f + 1 < motion.num_frames(); ++f) {
       const double t0 = motion.times_s[static_cast<size_t>(f - 1)];
       const double t1 = motion.times_s[static_cast<size_t>(f)];

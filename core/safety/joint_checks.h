@@ -44,6 +44,11 @@ class JointAccelerationCheck final : public Check {
   SafetyConfig::JointAcceleration params_;
 };
 
+/// The joint_acceleration check's limit for every coordinate of q (rad/s² or m/s²): the
+/// default for its joint type, or the joint's override.
+Eigen::VectorXd JointAccelerationLimits(const SafetyConfig::JointAcceleration& params,
+                                        const RobotModel& model);
+
 /// Throws std::invalid_argument naming the first override key that is not a joint of `model`.
 void ValidateJointOverrides(const std::map<std::string, double>& overrides, const RobotModel& model,
                             const std::string& key);

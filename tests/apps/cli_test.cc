@@ -183,6 +183,48 @@ TEST_F(CliTest, RetargetWritesATrajectoryTheGateReads) {
   EXPECT_EQ(gate.exit_code, 0) << gate.output;
 }
 
+TEST_F(CliTest, RetargetKeepsTheGatesAccelerationLimit) {
+  // The same flags everywhere human motion is retargeted.
+  for (const char* command : {"retarget", "validate", "play"}) {
+    const CliRun help = Rehearse(std::string(command) + " --help");
+    for (const char* flag : {"--retarget-config", "--joint-map", "--fps", "--npy-fps", "--sample",
+                             "--bvh-scale", "--no-ga", "--seed", "--speed-limit"}) {
+      EXPECT_THAT(help.output, HasSubstr(flag)) << command;
+    }
+  }
+  const std::string npy = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!fs::exists(npy)) GTEST_SKIP() << "third-party data absent: " << npy;
+  // A stricter gate than the default: the retargeted output must meet it, and does not
+  // without the pass (the default limit leaves this clip's arms above 40 rad/s²).
+  const std::string strict =
+      Write("strict.yaml", "joint_acceleration:\n  default_limit_rad_s2: 40.0\n");
+  const std::string out = (dir_ / "strict.csv").string();
+  const std::string report = (dir_ / "strict.json").string();
+  const CliRun run = Rehearse("retarget " + npy + " -o " + out + " --no-ga --config " + strict +
+                              " --report " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("acceleration pass re-solved"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in)["acceleration_limit"];
+  EXPECT_EQ(json["run"], true);
+  EXPECT_GT(json["worst_acceleration_ratio_before"].get<double>(), 1.0);
+  EXPECT_LE(json["worst_acceleration_ratio_after"].get<double>(), 1.0);
+  const std::string checks =
+      " --no-progress --checks joint_position,joint_velocity,"
+      "joint_acceleration --config " +
+      strict + " ";
+  EXPECT_EQ(Rehearse("validate" + checks + out).exit_code, 0);
+  const std::string loose = (dir_ / "loose.csv").string();
+  ASSERT_EQ(Rehearse("retarget " + npy + " -o " + loose + " --no-ga").exit_code, 0);
+  EXPECT_EQ(Rehearse("validate" + checks + loose).exit_code, 1);
+  // validate retargets with the limits of its own --config.
+  EXPECT_EQ(Rehearse("validate --no-ga" + checks + npy).exit_code, 0);
+  EXPECT_EQ(
+      Rehearse("retarget " + npy + " -o " + out + " --config " + (dir_ / "missing.yaml").string())
+          .exit_code,
+      2);
+}
+
 std::string Head() { return std::string(REHEARSE_ASSET_DIR) + "/robots/bionic_head25"; }
 
 TEST_F(CliTest, FaceMapsALiveLinkTakeToServosThatValidatePasses) {
