@@ -178,11 +178,27 @@ void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotMod
   }
   const YAML::Node segments = node["segments"];
   if (!segments || !segments.IsSequence()) {
-    FailAt(file, node, "keep_out: key 'segments': expected a list of [key_point, key_point]");
+    FailAt(file, node,
+           "keep_out: key 'segments': expected a list of [key_point, key_point(, extension_m)]");
   }
   for (const YAML::Node& entry : segments) {
-    if (!entry.IsSequence() || entry.size() != 2) {
-      FailAt(file, entry, "keep_out.segments: expected [key_point, key_point]");
+    if (!entry.IsSequence() || (entry.size() != 2 && entry.size() != 3)) {
+      FailAt(file, entry, "keep_out.segments: expected [key_point, key_point(, extension_m)]");
+    }
+    double extension_m = 0.0;
+    if (entry.size() == 3) {
+      try {
+        extension_m = entry[2].as<double>();
+      } catch (const YAML::Exception&) {
+        FailAt(file, entry[2],
+               "keep_out.segments: expected an extension in metres, found '" + entry[2].Scalar() +
+                   "'");
+      }
+      if (!(extension_m >= 0.0) || !std::isfinite(extension_m)) {
+        FailAt(
+            file, entry[2],
+            "keep_out.segments: expected an extension >= 0 m, found '" + entry[2].Scalar() + "'");
+      }
     }
     const int a = config->Find(entry[0].Scalar());
     const int b = config->Find(entry[1].Scalar());
@@ -192,6 +208,7 @@ void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotMod
           "keep_out.segments: '" + (a < 0 ? entry[0] : entry[1]).Scalar() + "' is not a key point");
     }
     config->keep_out_segments.emplace_back(a, b);
+    config->keep_out_extensions_m.push_back(extension_m);
   }
 }
 
@@ -447,13 +464,20 @@ void KeepOutOfBoxes(const RetargetConfig& config,
       }
       return X.linear() * d_local;
     };
-    for (const auto& [a, b] : config.keep_out_segments) {
+    for (size_t s = 0; s < config.keep_out_segments.size(); ++s) {
+      const auto [a, b] = config.keep_out_segments[s];
       auto p_a = key_points->col(a);
       auto p_b = key_points->col(b);
       const Eigen::Vector3d d = push(p_a);
       p_a += d;
       p_b += d;
-      for (const double t : {0.25, 0.5, 0.75, 1.0}) {
+      // Points along the segment, then past its end by the extension (the hand beyond the
+      // wrist): moving the end by along / t moves the point at t by along.
+      const double length = (p_b - p_a).norm();
+      const double extension = s < config.keep_out_extensions_m.size() && length > 1e-9
+                                   ? config.keep_out_extensions_m[s] / length
+                                   : 0.0;
+      for (const double t : {0.25, 0.5, 0.75, 1.0, 1.0 + 0.5 * extension, 1.0 + extension}) {
         const Eigen::Vector3d along = push(p_a + t * (p_b - p_a));
         p_b += along / t;
       }

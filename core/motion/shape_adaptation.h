@@ -67,6 +67,9 @@ struct RetargetConfig {
   /// forearm through the pelvis.
   std::vector<KeepOutBox> keep_out_boxes;
   std::vector<std::pair<int, int>> keep_out_segments;
+  /// Per segment: how far past its child point the check goes along the segment (m; the
+  /// optional third value of a `segments` entry, 0 when absent): the hand beyond the wrist.
+  std::vector<double> keep_out_extensions_m;
   /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
   /// give the same output.
   uint64_t seed = 1;

@@ -44,14 +44,18 @@ orientations:
 #   robot's pelvis is wider than a human's at the same shoulder width). Boxes are those of the
 #   URDF collision geometry (pelvis, chest, thighs); clearance_m covers the forearm radius
 #   (0.04 m) plus a margin; the thighs' is smaller so that arms hanging at the default pose
-#   stay clear of it.
+#   stay clear of it. A segment's optional third value carries the check past its end by that
+#   much (m) along the segment: 0.12 m past the wrist covers the hand, which has no target of
+#   its own (without it, a hand held at the hip in CMU 131_01 went 28-44 mm into the thigh).
+#   The hand's orientation is still free, so the result is sensitive to this value: on 131_01
+#   0.10 and 0.14 leave 5-40 mm finger-thigh contacts, 0.12 and 0.16 none.
 keep_out:
   boxes:
     - {link: pelvis,          center: [0, 0, 0],   half_extents: [0.11, 0.13, 0.08], clearance_m: 0.05}
     - {link: waist_roll_link, center: [0, 0, 0.2], half_extents: [0.10, 0.13, 0.17], clearance_m: 0.03}
     - {link: left_hip_pitch_link,  center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
     - {link: right_hip_pitch_link, center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
-  segments: [[left_elbow, left_wrist], [right_elbow, right_wrist]]
+  segments: [[left_elbow, left_wrist, 0.12], [right_elbow, right_wrist, 0.12]]
 # ga: the genetic local search after the IK (the paper's Algorithm 1). Each stage is a
 #   real-coded GA over its joints (elitist, so it never makes the fitness worse), minimising
 #   f = 1 - 1/(N+M) [sum_j exp(-|p_j - p^_j|) + sum_m exp(-orientation_m_per_rad * angle_m)]

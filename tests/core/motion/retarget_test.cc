@@ -183,6 +183,101 @@ TEST(RetargetTest, AJumpInTheInputIsSpreadAtTheAllowedSpeedAndReported) {
   ExpectWithinPositionAndVelocityLimits(result.trajectory);
 }
 
+// Largest |second finite difference| / limit over every coordinate, as the gate computes it.
+double WorstAcceleration(const JointTrajectory& out, double limit) {
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < out.num_joints(); ++k) {
+    worst = std::max(worst, WorstAccelerationRatio(out, k, limit));
+  }
+  return worst;
+}
+
+TEST(RetargetTest, AJumpMeetsTheGatesAccelerationLimitWhenGiven) {
+  // A limit stricter than the gate's default (which the speed pass and the smoothing already
+  // meet at 30 fps here), so that the acceleration pass has to act.
+  HumanMotion motion = RobotAsHuman(60, 30.0);
+  const int elbow = motion.skeleton.Find("right_elbow");
+  const int wrist = motion.skeleton.Find("right_wrist");
+  const int shoulder = motion.skeleton.Find("right_shoulder");
+  for (int f = 30; f < 60; ++f) {
+    Eigen::Matrix3Xd& p = motion.positions_m[static_cast<size_t>(f)];
+    p.col(elbow) = p.col(shoulder) + Eigen::Vector3d(0.25, 0.0, 0.0);
+    p.col(wrist) = p.col(shoulder) + Eigen::Vector3d(0.5, 0.0, 0.0);
+  }
+  const JointMap map = DetectJointMap(motion.skeleton);
+  const RetargetResult plain = Retarget(motion, Humanoid(), Config(), map);
+  EXPECT_GT(WorstAcceleration(plain.trajectory, 40.0), 1.0);  // the speed pass and smoothing alone
+  EXPECT_FALSE(plain.motion_limit_run);
+  RetargetOptions options;
+  options.acceleration_limits = Eigen::VectorXd::Constant(Humanoid().num_positions(), 40.0);
+  const RetargetResult limited = Retarget(motion, Humanoid(), Config(), map, options);
+  EXPECT_TRUE(limited.motion_limit_run);
+  EXPECT_FALSE(limited.motion_limit.joints.empty());
+  EXPECT_GT(limited.motion_limit.worst_acceleration_ratio_before, 1.0);
+  EXPECT_LE(WorstAcceleration(limited.trajectory, 40.0), 1.0);
+  ExpectWithinPositionAndVelocityLimits(limited.trajectory);
+  bool noted = false;
+  for (const std::string& note : limited.notes) noted |= note.find("acceleration pass") == 0;
+  EXPECT_TRUE(noted);
+  // Still the motion: the arm gets there, a few frames later.
+  EXPECT_LT(limited.mean_error_m, plain.mean_error_m + 0.02);
+  options.acceleration_limits.resize(3);
+  EXPECT_THROW(Retarget(motion, Humanoid(), Config(), map, options), std::invalid_argument);
+}
+
+TEST(RetargetTest, TheBaseHeadingDoesNotFollowTheHipsSwing) {
+  // The hips swing ±0.3 rad at 3 Hz about the pelvis while the walker goes straight on: the
+  // base turns no faster than 3 rad/s and accelerates its turn by no more than 15 rad/s².
+  HumanMotion motion = RobotAsHuman(90, 30.0);
+  const int pelvis = motion.skeleton.Find("pelvis");
+  const int left_hip = motion.skeleton.Find("left_hip");
+  const int right_hip = motion.skeleton.Find("right_hip");
+  for (int f = 0; f < 90; ++f) {
+    Eigen::Matrix3Xd& p = motion.positions_m[static_cast<size_t>(f)];
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(0.3 * std::sin(2.0 * M_PI * 3.0 * f / 30.0), Eigen::Vector3d::UnitZ())
+            .toRotationMatrix();
+    for (const int hip : {left_hip, right_hip}) {
+      p.col(hip) = p.col(pelvis) + R * (p.col(hip) - p.col(pelvis));
+    }
+  }
+  RetargetOptions options;
+  const RetargetResult result =
+      Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton), options);
+  ASSERT_TRUE(result.trajectory.base_poses.has_value());
+  std::vector<double> yaw;
+  for (const BasePose& base : *result.trajectory.base_poses) {
+    const Eigen::Matrix3d R = base.orientation.toRotationMatrix();
+    yaw.push_back(std::atan2(R(1, 0), R(0, 0)));
+  }
+  const double dt = 1.0 / 30.0;
+  double worst_rate = 0.0;
+  double worst_acceleration = 0.0;
+  for (size_t f = 1; f < yaw.size(); ++f) {
+    const double rate = std::remainder(yaw[f] - yaw[f - 1], 2.0 * M_PI) / dt;
+    worst_rate = std::max(worst_rate, std::abs(rate));
+    if (f + 1 < yaw.size()) {
+      const double next = std::remainder(yaw[f + 1] - yaw[f], 2.0 * M_PI) / dt;
+      worst_acceleration = std::max(worst_acceleration, std::abs(next - rate) / dt);
+    }
+  }
+  EXPECT_LE(worst_rate, 3.0 + 1e-6);
+  EXPECT_LE(worst_acceleration, 15.0 + 1e-6);
+  // The raw hip line turns at up to 0.3 · 2π · 3 ≈ 5.7 rad/s: without the limits the base
+  // would follow it.
+  options.base_heading_smoothing_s = 0.0;
+  options.base_yaw_rate_limit_rad_s = 0.0;
+  const RetargetResult raw =
+      Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton), options);
+  double raw_rate = 0.0;
+  for (size_t f = 1; f < raw.trajectory.base_poses->size(); ++f) {
+    const Eigen::Matrix3d R0 = (*raw.trajectory.base_poses)[f - 1].orientation.toRotationMatrix();
+    const Eigen::Matrix3d R1 = (*raw.trajectory.base_poses)[f].orientation.toRotationMatrix();
+    raw_rate = std::max(raw_rate, Eigen::AngleAxisd(R1 * R0.transpose()).angle() / dt);
+  }
+  EXPECT_GT(raw_rate, 3.0);
+}
+
 TEST(RetargetTest, RealClipsStayWithinPositionAndVelocityLimits) {
   const std::string shared = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/";
   bool any = false;
@@ -201,6 +296,15 @@ TEST(RetargetTest, RealClipsStayWithinPositionAndVelocityLimits) {
     SCOPED_TRACE(name);
     ExpectWithinPositionAndVelocityLimits(result.trajectory);
     EXPECT_LT(result.mean_error_m, 0.05);
+    // With the gate's acceleration limit given, the output meets it too (CMU 131_01 changes
+    // IK basin at 1.8-1.9 s with up to 236 rad/s² without the pass).
+    RetargetOptions options;
+    options.acceleration_limits = Eigen::VectorXd::Constant(Humanoid().num_positions(), 150.0);
+    const RetargetResult limited =
+        Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton), options);
+    ExpectWithinPositionAndVelocityLimits(limited.trajectory);
+    EXPECT_LE(WorstAcceleration(limited.trajectory, 150.0), 1.0);
+    EXPECT_LT(limited.mean_error_m, 0.05);
   }
   if (!any) GTEST_SKIP() << "third-party data absent under " << shared;
 }

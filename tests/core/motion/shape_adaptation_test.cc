@@ -136,6 +136,38 @@ TEST(KeepOutTest, AForearmThroughThePelvisIsMovedOutSideways) {
   EXPECT_EQ(points.col(right_wrist), before.col(right_wrist));
 }
 
+TEST(KeepOutTest, TheHandPastTheWristIsKeptOutToo) {
+  const RetargetConfig& config = Config();
+  ASSERT_EQ(config.keep_out_extensions_m.size(), 2u);
+  EXPECT_DOUBLE_EQ(config.keep_out_extensions_m[0], 0.12);
+  const auto X =
+      ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), Humanoid().default_positions());
+  Eigen::Matrix3Xd points = RobotKeyPoints(Humanoid().default_positions());
+  const int elbow = config.Find("left_elbow");
+  const int wrist = config.Find("left_wrist");
+  // The forearm pointing down in front of the chest: the wrist just above the
+  // grown pelvis box (top at z = 0.13), the hand 0.12 m further on inside it.
+  points.col(elbow) = Eigen::Vector3d(0.14, 0.1, 0.35);
+  points.col(wrist) = Eigen::Vector3d(0.14, 0.1, 0.2);
+  const Eigen::Matrix3Xd before = points;
+  RetargetConfig without = config;
+  without.keep_out_extensions_m.assign(2, 0.0);
+  Eigen::Matrix3Xd unchanged = points;
+  KeepOutOfBoxes(without, X, &unchanged);
+  EXPECT_EQ(unchanged.col(wrist), before.col(wrist));  // the forearm alone is clear
+  KeepOutOfBoxes(config, X, &points);
+  EXPECT_NE(points.col(wrist), before.col(wrist));
+  const Eigen::Vector3d direction = (points.col(wrist) - points.col(elbow)).normalized();
+  // Past the moved wrist the points are where the check put them up to the change of the
+  // segment's length (well under a millimetre here).
+  for (const double s : {0.0, 0.06, 0.12}) {
+    const Eigen::Vector3d p = points.col(wrist) + s * direction;
+    EXPECT_TRUE(std::abs(p.x()) >= 0.16 - 1e-4 || std::abs(p.y()) >= 0.18 - 1e-4 ||
+                std::abs(p.z()) >= 0.13 - 1e-4)
+        << "s " << s << ": " << p.transpose();
+  }
+}
+
 TEST(KeepOutTest, RefusesMalformedBoxes) {
   const std::string head =
       "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\nik_joints: []\n";
@@ -144,6 +176,10 @@ TEST(KeepOutTest, RefusesMalformedBoxes) {
               HasSubstr(":6: keep_out box: robot 'humanoid58' has no link 'tail'"));
   EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes: []\n  segments: [[pelvis, hand]]\n"),
               HasSubstr("keep_out.segments: 'hand' is not a key point"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes: []\n  segments: [[pelvis, pelvis, -1]]\n"),
+              HasSubstr("keep_out.segments: expected an extension >= 0 m, found '-1'"));
+  EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes: []\n  segments: [[pelvis, pelvis, far]]\n"),
+              HasSubstr("keep_out.segments: expected an extension in metres, found 'far'"));
   EXPECT_THAT(ConfigError(head + "keep_out:\n  boxes:\n    - {link: pelvis, half_extents: [1, "
                                  "1]}\n  segments: []\n"),
               HasSubstr("key 'half_extents': expected [x, y, z]"));
