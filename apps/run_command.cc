@@ -27,6 +27,7 @@
 #include "core/backend/governor.h"
 #include "core/backend/player.h"
 #include "core/behaviour/clip.h"
+#include "core/behaviour/face_track.h"
 #include "core/behaviour/scenario.h"
 #include "core/behaviour/timeline.h"
 #include "core/common/atomic_file.h"
@@ -143,28 +144,6 @@ json VerdictJson(const core::Verdict& verdict) {
   }
   return {{"passed", verdict.passed}, {"seconds", verdict.seconds}, {"checks", checks}};
 }
-
-// The head's servo track for each face cue, placed on the timeline clock.
-struct FaceTrack {
-  const core::RobotModel* model = nullptr;
-  struct Piece {
-    double start_s = 0.0;
-    std::unique_ptr<sim::TrajectorySampler> sampler;
-  };
-  std::vector<Piece> pieces;
-  Eigen::VectorXd neutral;
-  int frames = 0;
-  size_t saturation_events = 0;
-
-  Eigen::VectorXd At(double t_s) const {
-    for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) {
-      if (t_s >= it->start_s && t_s <= it->start_s + it->sampler->end_s()) {
-        return it->sampler->At(t_s - it->start_s).q;
-      }
-    }
-    return neutral;
-  }
-};
 
 int RunScenario(const RunArgs& args) {
   const auto run_start = Clock::now();
@@ -456,11 +435,15 @@ int RunScenario(const RunArgs& args) {
 
   // 6. The face track: each cue's blendshapes mapped onto the head's servos.
   t0 = Clock::now();
-  FaceTrack face;
+  std::optional<core::FaceTimelineTrack> face;
+  core::JointTrajectory face_servos;
+  bool face_passed = true;
+  int face_frames = 0;
+  size_t face_saturation_events = 0;
   json face_json = json::array();
+  json face_verdict_json = nullptr;
   if (head != nullptr) {
-    face.model = head;
-    face.neutral = head->default_positions();
+    face.emplace(*head, head->default_positions());
     if (!timeline.face_cues.empty()) {
       const std::filesystem::path dir = std::filesystem::path(scenario.head_urdf).parent_path();
       const core::ServoSpec spec = core::LoadServoSpec((dir / "servos.yaml").string(), head);
@@ -477,8 +460,9 @@ int RunScenario(const RunArgs& args) {
         core::BoundTrajectory servos = core::BindTrajectory(result.servos, *head);
         const double t_first = servos.times_s.front();
         for (double& t : servos.times_s) t -= t_first;
-        face.frames += servos.num_frames();
-        face.saturation_events += result.events.size();
+        face_frames += servos.num_frames();
+        face_saturation_events += result.events.size();
+        face->AddCue(cue.start_s, servos.times_s, servos.q);
         face_json.push_back(
             {{"turn", cue.turn},
              {"blendshapes", cue.blendshapes_csv},
@@ -486,15 +470,29 @@ int RunScenario(const RunArgs& args) {
              {"duration_s", servos.times_s.back()},
              {"frames", servos.num_frames()},
              {"timecode_fps", track.timecode_fps > 0 ? json(track.timecode_fps) : json(nullptr)},
-             {"saturation_events", result.events.size()}});
-        std::vector<Eigen::Isometry3d> bases(static_cast<size_t>(servos.num_frames()),
-                                             Eigen::Isometry3d::Identity());
-        face.pieces.push_back(
-            {cue.start_s, std::make_unique<sim::TrajectorySampler>(std::move(servos), bases)});
+             {"saturation_events", result.events.size()},
+             {"ramp_in_s", face->cues().back().ramp_in_s},
+             {"ramp_out_s", face->cues().back().ramp_out_s}});
       }
     }
-    std::printf("[6/8] face      %.2f s (%zu cue(s), %d servo frames, %zu saturation event(s))\n",
-                stage_done("face_s", t0), face.pieces.size(), face.frames, face.saturation_events);
+    // The head's whole track on the timeline clock, ramps included, through the head's checks.
+    face_servos = face->Sample(timeline.duration_s, scenario.control_hz);
+    std::string face_gate_text = "no cue";
+    if (!face->cues().empty()) {
+      const core::Gate face_gate(
+          core::SelectChecks(sim::MakeAllChecks(safety), ChecksForRobot(*head, {})));
+      const core::Verdict verdict =
+          face_gate.Run({*head, core::BindTrajectory(face_servos, *head)});
+      face_verdict_json = VerdictJson(verdict);
+      face_passed = verdict.passed;
+      face_gate_text = verdict.passed
+                           ? "passes the gate"
+                           : "FAILS the gate: " + DescribeViolation(*verdict.first_violation());
+    }
+    std::printf(
+        "[6/8] face      %.2f s (%zu cue(s), %d servo frames, %zu saturation event(s); track %s)\n",
+        stage_done("face_s", t0), face->cues().size(), face_frames, face_saturation_events,
+        face_gate_text.c_str());
   } else {
     std::printf("[6/8] face      %.2f s (no head in the scene)\n", stage_done("face_s", t0));
   }
@@ -539,7 +537,7 @@ int RunScenario(const RunArgs& args) {
     if (head != nullptr) {
       sim::SceneRobot robot;
       robot.model = head;
-      robot.q = face.At(t_s);
+      robot.q = face->At(t_s);
       robot.X_world_root = X_world_head;
       scene.push_back(std::move(robot));
     }
@@ -645,18 +643,9 @@ int RunScenario(const RunArgs& args) {
   if (played) core::WriteTrajectoryCsv(*played, trajectory_path);
   // The head's servo track on the timeline clock, neutral outside the face cues.
   std::string face_path;
-  core::JointTrajectory face_servos;
   if (head != nullptr) {
     face_path = (out / "face_trajectory.csv").string();
-    core::JointTrajectory& servos = face_servos;
-    servos.joint_names = head->position_names();
-    const int frames = static_cast<int>(std::floor(timeline.duration_s * scenario.control_hz)) + 1;
-    servos.positions.resize(frames, static_cast<Eigen::Index>(servos.joint_names.size()));
-    for (int f = 0; f < frames; ++f) {
-      servos.times_s.push_back(f / scenario.control_hz);
-      servos.positions.row(f) = face.At(servos.times_s.back()).transpose();
-    }
-    core::WriteTrajectoryCsv(servos, face_path);
+    core::WriteTrajectoryCsv(face_servos, face_path);
   }
   sim::WriteWav(speech_path, audio.samples, audio.sample_rate_hz);
 
@@ -717,12 +706,13 @@ int RunScenario(const RunArgs& args) {
         {"checks", gate.check_names()}}},
       {"duration_s", timeline.duration_s},
       {"turns", turns},
-      {"all_motions_passed", skipped.empty() && shown_with_violations.empty()},
+      {"all_motions_passed", skipped.empty() && shown_with_violations.empty() && face_passed},
       {"notes", timeline.notes},
       {"events", timeline.events.size()},
       {"playback", playback},
       {"backends", backends_json},
       {"face", face_json},
+      {"face_verdict", face_verdict_json},
       {"video",
        {{"path", args.no_video ? "" : video_path},
         {"frames", stats.frames},

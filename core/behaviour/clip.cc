@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/behaviour/ramp.h"
 #include "core/behaviour/yaml_input.h"
 
 namespace rehearse::core {
@@ -13,13 +14,6 @@ namespace {
 
 std::string Location(const YamlAt& at, const YAML::Node& node) {
   return at.file + ":" + std::to_string(node.Mark().line + 1) + ": key '" + at.key + "'";
-}
-
-// Quintic minimum-jerk blend 0 → 1 over tau in [0, 1]: zero velocity and acceleration at both
-// ends.
-double MinimumJerk(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
 }
 
 }  // namespace

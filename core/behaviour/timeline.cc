@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/behaviour/compose.h"
+#include "core/behaviour/ramp.h"
 #include "core/behaviour/speech_estimate.h"
 #include "core/motion/retarget.h"
 #include "core/robot/urdf_loader.h"
@@ -15,39 +16,6 @@ namespace rehearse::core {
 namespace {
 
 namespace fs = std::filesystem;
-
-double MinimumJerk(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-}
-
-// Linear interpolation of a bound trajectory's q at time t (clamped to its ends).
-Eigen::VectorXd PoseAt(const std::vector<double>& times_s, const Eigen::MatrixXd& q, double t) {
-  if (t <= times_s.front()) return q.row(0).transpose();
-  if (t >= times_s.back()) return q.row(q.rows() - 1).transpose();
-  const size_t i =
-      static_cast<size_t>(std::upper_bound(times_s.begin(), times_s.end(), t) - times_s.begin());
-  const double a = (t - times_s[i - 1]) / (times_s[i] - times_s[i - 1]);
-  return ((1.0 - a) * q.row(static_cast<Eigen::Index>(i - 1)) +
-          a * q.row(static_cast<Eigen::Index>(i)))
-      .transpose();
-}
-
-// Time for a minimum-jerk move from `from` to `to` that stays under half of every velocity
-// limit and a third of the default acceleration limit (150 rad/s²); at least 0.5 s. 0 when
-// they already agree.
-double RampDuration(const RobotModel& model, const Eigen::VectorXd& from,
-                    const Eigen::VectorXd& to) {
-  const Eigen::VectorXd delta = (to - from).cwiseAbs();
-  if (delta.maxCoeff() < 1e-3) return 0.0;
-  const Eigen::VectorXd velocity = model.velocity_limits();
-  double t = 0.5;
-  for (Eigen::Index k = 0; k < delta.size(); ++k) {
-    t = std::max(t, 1.875 * delta[k] / (0.5 * velocity[k]));
-    t = std::max(t, std::sqrt(5.7735 * delta[k] / 50.0));
-  }
-  return t;
-}
 
 // A file motion as a full-q trajectory from 0 at `hz`, with ramps from and back to standing.
 JointTrajectory FromFile(const BoundTrajectory& bound, const RobotModel& model, double hz) {
@@ -69,7 +37,7 @@ JointTrajectory FromFile(const BoundTrajectory& bound, const RobotModel& model, 
     if (t < ramp_in_s) {
       q = standing + MinimumJerk(t / ramp_in_s) * (first - standing);
     } else if (t <= ramp_in_s + body_s) {
-      q = PoseAt(bound.times_s, bound.q, bound.times_s.front() + (t - ramp_in_s));
+      q = InterpolatePose(bound.times_s, bound.q, bound.times_s.front() + (t - ramp_in_s));
     } else {
       q = last + MinimumJerk((t - ramp_in_s - body_s) / ramp_out_s) * (standing - last);
     }
@@ -268,7 +236,8 @@ Timeline BuildTimeline(const Scenario& scenario, const std::vector<double>& spee
             time > turn.response_start_s + turn.motion_s) {
           continue;
         }
-        q = PoseAt(turn.motion->times_s, turn.motion->positions, time - turn.response_start_s);
+        q = InterpolatePose(turn.motion->times_s, turn.motion->positions,
+                            time - turn.response_start_s);
       }
       timeline.body.positions.row(f) = q.transpose();
     }
