@@ -60,12 +60,12 @@ int RunRetarget(const RetargetArgs& args) {
   std::printf("%s: %d frames at %.1f fps, joint map '%s' -> %s (%d frames)\n", args.input.c_str(),
               motion.num_frames(), motion.fps, map.name.c_str(), args.output.c_str(),
               result.trajectory.num_frames());
-  std::printf("\n%-10s %8s %8s %10s %14s\n", "gait", "from s", "to s", "speed m/s",
-              "yaw rate rad/s");
+  std::printf("\n%-10s %8s %8s %10s %14s %6s\n", "gait", "from s", "to s", "speed m/s",
+              "yaw rate rad/s", "steps");
   for (const core::GaitSegment& s : result.segments) {
-    std::printf("%-10s %8.2f %8.2f %10.2f %14.2f\n",
+    std::printf("%-10s %8.2f %8.2f %10.2f %14.2f %6d\n",
                 std::string(core::GaitModeName(s.mode)).c_str(), s.first_frame / motion.fps,
-                s.last_frame / motion.fps, s.mean_speed_m_s, s.mean_yaw_rate_rad_s);
+                s.last_frame / motion.fps, s.mean_speed_m_s, s.mean_yaw_rate_rad_s, s.steps);
   }
   PrintRetargetFigures(result);
   for (const std::string& note : result.notes) std::printf("note: %s\n", note.c_str());

@@ -48,7 +48,8 @@ nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
                         {"first_frame", s.first_frame},
                         {"last_frame", s.last_frame},
                         {"mean_speed_m_s", s.mean_speed_m_s},
-                        {"mean_yaw_rate_rad_s", s.mean_yaw_rate_rad_s}});
+                        {"mean_yaw_rate_rad_s", s.mean_yaw_rate_rad_s},
+                        {"steps", s.steps}});
   }
   nlohmann::json stages = nlohmann::json::array();
   for (size_t s = 0; s < result.ga.stages.size(); ++s) {

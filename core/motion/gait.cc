@@ -71,7 +71,7 @@ std::vector<GaitSegment> ClassifyGait(const std::vector<Eigen::Vector2d>& root_x
   std::vector<GaitSegment> runs;
   for (int i = 0; i < n; ++i) {
     if (runs.empty() || runs.back().mode != modes[static_cast<size_t>(i)]) {
-      runs.push_back({modes[static_cast<size_t>(i)], i, i, 0.0, 0.0});
+      runs.push_back({modes[static_cast<size_t>(i)], i, i, 0.0, 0.0, 0});
     } else {
       runs.back().last_frame = i;
     }

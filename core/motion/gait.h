@@ -22,6 +22,8 @@ struct GaitSegment {
   int last_frame = 0;
   double mean_speed_m_s = 0.0;
   double mean_yaw_rate_rad_s = 0.0;
+  /// Steps of the gait cycle that land in it (set by Retarget; 0 when standing).
+  int steps = 0;
 };
 
 /// Thresholds of ClassifyGait (documented in README.md).

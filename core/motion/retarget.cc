@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/motion/bvh_reader.h"
+#include "core/motion/gait_cycle.h"
 #include "core/motion/genetic_search.h"
 #include "core/motion/npy_reader.h"
 #include "core/motion/upper_body_ik.h"
@@ -135,11 +136,6 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       base.orientation = Eigen::AngleAxisd(yaw[source] + offset_yaw, Eigen::Vector3d::UnitZ());
     }
   }
-  bool moving = false;
-  for (const GaitSegment& segment : result.segments) moving |= segment.mode != GaitMode::kStanding;
-  result.notes.push_back(moving ? "legs hold the standing stance in walking and turning segments "
-                                  "too; the base follows the pelvis path (assisted in the replay)"
-                                : "legs hold the standing stance");
 
   IkOptions ik_options;
   ik_options.joints = config.ik_joints;
@@ -317,6 +313,54 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
     count_error += static_cast<int>(targets.size());
   }
   result.mean_error_m = count_error > 0 ? sum_error / count_error : 0.0;
+
+  // Lower body: the robot's gait for each segment (core/motion/gait_cycle.h). Standing keeps
+  // the stance; walking and turning get the gait cycle's legs and base, the pelvis path kept.
+  // It runs after the upper body, whose joints do not depend on where the base stands.
+  bool moving = false;
+  for (const GaitSegment& segment : result.segments) moving |= segment.mode != GaitMode::kStanding;
+  if (!moving) {
+    result.notes.push_back("legs hold the standing stance");
+  } else {
+    try {
+      const GaitCycleResult gait =
+          ApplyGaitCycle(model, config.gait, result.segments, motion.fps, &bases, &out.positions);
+      for (size_t s = 0; s < result.segments.size(); ++s) {
+        result.segments[s].steps = gait.steps_per_segment[s];
+      }
+      char text[200];
+      std::snprintf(text, sizeof(text),
+                    "gait cycle in walking and turning segments: %zu steps, longest %.2f m, worst "
+                    "sole error %.1f mm / %.2f rad",
+                    gait.steps.size(), gait.longest_step_m, 1000.0 * gait.max_sole_error_m,
+                    gait.max_sole_error_rad);
+      result.notes.push_back(text);
+      result.notes.insert(result.notes.end(), gait.notes.begin(), gait.notes.end());
+      // Footholds out of reach (a path faster than the gait) can snap a leg: the same speed
+      // pass as the upper body's keeps it within the limits (the foot slips there).
+      if (options.speed_limit_fraction > 0.0) {
+        const SpeedLimitReport legs =
+            LimitJointSpeed(&out, model.velocity_limits(), options.speed_limit_fraction);
+        // a + (b − a) can round past b: keep the limits exact.
+        for (Eigen::Index f = 0; f < out.positions.rows(); ++f) {
+          out.positions.row(f) = out.positions.row(f)
+                                     .cwiseMax(model.lower_limits().transpose())
+                                     .cwiseMin(model.upper_limits().transpose());
+        }
+        if (legs.frames_limited > 0) {
+          std::snprintf(text, sizeof(text),
+                        "gait: joint-speed pass held back %d leg value(s) in %d frame(s) (worst "
+                        "step %.1fx the allowed speed)",
+                        legs.values_limited, legs.frames_limited, legs.worst_ratio);
+          result.notes.push_back(text);
+        }
+      }
+    } catch (const std::runtime_error& e) {
+      result.notes.push_back(std::string("no gait cycle (") + e.what() +
+                             "): the legs hold the standing stance and the base follows the "
+                             "pelvis path (assisted in the replay)");
+    }
+  }
   out.base_poses = std::move(bases);
   if (options.fps > 0.0 && std::abs(options.fps - motion.fps) > 1e-9) {
     out = Resample(out, options.fps);

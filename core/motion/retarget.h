@@ -82,10 +82,12 @@ struct RetargetResult {
 /// joint-speed pass (options.speed_limit_fraction). The output stays within the joint
 /// position limits. The base follows the human pelvis over the floor and its heading (from
 /// the hips), at the standing root height, held still through standing segments and moving on
-/// from where it stood (no jump at a segment change);
-/// the legs hold the robot's standing stance in every segment (walking and turning segments
-/// are reported; their stepping is the gait controller's, so the base trajectory is written
-/// for the physics replay to assist). Throws std::runtime_error when the map lacks a joint.
+/// from where it stood (no jump at a segment change). Lower body: standing segments hold the
+/// robot's standing stance; each run of walking and turning segments gets the kinematic gait
+/// cycle of config.gait (core/motion/gait_cycle.h: footsteps along the pelvis path, leg IK,
+/// crouch and lateral sway of the base), with the steps counted per segment
+/// (GaitSegment::steps). A robot whose legs the gait cannot resolve keeps the stance (noted).
+/// Throws std::runtime_error when the map lacks a joint.
 RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
                         const RetargetConfig& config, const JointMap& map,
                         const RetargetOptions& options = {});

@@ -236,7 +236,8 @@ int RetargetConfig::Find(const std::string& name) const {
 RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& model) {
   const YAML::Node root = LoadYaml(path, "retarget config");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected a map with key_points, ik_joints");
-  RequireKeys(path, root, {"key_points", "ik_joints", "ga", "seed", "keep_out", "orientations"},
+  RequireKeys(path, root,
+              {"key_points", "ik_joints", "ga", "seed", "keep_out", "orientations", "gait"},
               "top level");
   RetargetConfig config;
   config.source = path;
@@ -300,6 +301,7 @@ RetargetConfig LoadRetargetConfig(const std::string& path, const RobotModel& mod
   } else {
     config.ga.stages = DefaultGaStages();
   }
+  if (root["gait"]) config.gait = LoadGaitParameters(path, root["gait"], model);
   if (root["keep_out"]) LoadKeepOut(path, root["keep_out"], model, &config);
   if (root["orientations"]) LoadOrientationKeys(path, root["orientations"], model, &config);
   if (root["seed"]) {

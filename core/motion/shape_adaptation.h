@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/motion/gait_cycle.h"
 #include "core/motion/genetic_search.h"
 #include "core/motion/human_motion.h"
 #include "core/robot/robot_model.h"
@@ -67,6 +68,9 @@ struct RetargetConfig {
   /// forearm through the pelvis.
   std::vector<KeepOutBox> keep_out_boxes;
   std::vector<std::pair<int, int>> keep_out_segments;
+  /// The kinematic gait that replaces the legs in walking and turning segments (`gait:`;
+  /// absent keys keep the GaitParameters defaults).
+  GaitParameters gait;
   /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
   /// give the same output.
   uint64_t seed = 1;

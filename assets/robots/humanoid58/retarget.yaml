@@ -89,3 +89,27 @@ ga:
       threshold: 0.001
 # seed: random seed of the genetic search (same input + config + seed = same output).
 seed: 1
+# gait: the kinematic gait cycle that replaces the legs in walking and turning segments (README
+#   "Gait"). Footholds go along the pelvis path (averaged over a step) at each foot's
+#   mid-stance, step_width_m apart across the heading and turned to it; a walk starts and ends
+#   with transition_s of double support (weight shift, crouch_m knee bend) and ends with the feet
+#   side by side. step_length_m is the longest distance between successive footholds,
+#   step_duration_s the nominal (longest) step, min_step_duration_s the shortest, turns take at
+#   most max_turn_per_step_rad per step; swing_height_m lifts the sole. With sway the base moves
+#   over the support foot (cart-table zero-moment point on it). legs: the sole-centre marker and
+#   the knee of each leg (the chain from the pelvis to the marker's link is the leg, 6 joints).
+#   Every key is optional; the values below are the defaults.
+gait:
+  step_length_m: 0.25
+  step_width_m: 0.18
+  step_duration_s: 0.6
+  min_step_duration_s: 0.35
+  double_support_fraction: 0.2
+  swing_height_m: 0.05
+  max_turn_per_step_rad: 0.35
+  crouch_m: 0.06
+  transition_s: 0.4
+  sway: true
+  legs:
+    left: {foot_marker: left_foot, knee: left_knee_pitch_joint}
+    right: {foot_marker: right_foot, knee: right_knee_pitch_joint}
