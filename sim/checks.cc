@@ -26,6 +26,9 @@ void ValidateSafetyConfig(const core::SafetyConfig& config, const core::RobotMod
                                "joint_acceleration.overrides");
   FindFootLinks(model, LinkHulls(model), config.ground.foot_links);
   ParseLinkPairs(config.self_collision.allowed_pairs, &model);
+  if (!(config.balance.zmp_window_s >= 0.0)) {
+    throw std::invalid_argument("balance.zmp_window_s: expected a window >= 0 s (0: quasi-static)");
+  }
   const auto& replay = config.physics_replay;
   if (!(replay.rate_hz > 0.0)) {
     throw std::invalid_argument("physics_replay.rate_hz: expected a rate > 0 Hz");

@@ -1,6 +1,8 @@
 #include "sim/kinematic_checks.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -122,12 +124,39 @@ core::CheckOutcome BalanceCheck::Run(const core::MotionInput& input) const {
   const LinkHulls hulls(model);
   const std::vector<int> feet = FindFootLinks(model, hulls, foot_links_);
   const std::vector<Eigen::Isometry3d> bases = MotionBasePoses(model, hulls, feet, motion);
+  const int frames = motion.num_frames();
+
+  std::vector<Eigen::Isometry3d> X_world_link;
+  std::vector<Eigen::Vector3d> com(static_cast<size_t>(frames));
+  for (int f = 0; f < frames; ++f) {
+    core::ForwardKinematics(model, bases[static_cast<size_t>(f)], motion.q.row(f).transpose(),
+                            &X_world_link);
+    com[static_cast<size_t>(f)] = core::CenterOfMass(model, X_world_link);
+  }
+  // The point that must lie over the support: the cart-table zero-moment point for a motion
+  // that carries its own base trajectory (its centre of mass accelerates), the centre of mass
+  // otherwise. The second difference spans ±m frames; frames outside the motion repeat its
+  // first or last (the robot holds them, as the physics replay does).
+  const bool dynamic = motion.base_poses.has_value() && params_.zmp_window_s > 0.0 && frames > 1;
+  const double dt =
+      frames > 1 ? (motion.times_s.back() - motion.times_s.front()) / (frames - 1) : 1.0;
+  const int m = std::max(1, static_cast<int>(std::lround(0.5 * params_.zmp_window_s / dt)));
+  constexpr double kGravity = 9.81;
+  auto tested_point = [&](int f) -> Eigen::Vector2d {
+    const Eigen::Vector3d& c = com[static_cast<size_t>(f)];
+    if (!dynamic) return c.head<2>();
+    const Eigen::Vector3d& before = com[static_cast<size_t>(std::max(0, f - m))];
+    const Eigen::Vector3d& after = com[static_cast<size_t>(std::min(frames - 1, f + m))];
+    const double h = m * dt;
+    const Eigen::Vector3d acceleration = (after - 2.0 * c + before) / (h * h);
+    // Height over the floor (z = 0).
+    return c.head<2>() - c.z() * acceleration.head<2>() / (kGravity + acceleration.z());
+  };
 
   core::ViolationCollector collector(std::string(name()), "m");
-  std::vector<Eigen::Isometry3d> X_world_link;
   std::vector<Eigen::Vector2d> support;
   double min_distance = std::numeric_limits<double>::infinity();
-  for (int f = 0; f < motion.num_frames(); ++f) {
+  for (int f = 0; f < frames; ++f) {
     core::ForwardKinematics(model, bases[static_cast<size_t>(f)], motion.q.row(f).transpose(),
                             &X_world_link);
     support.clear();
@@ -145,16 +174,28 @@ core::CheckOutcome BalanceCheck::Run(const core::MotionInput& input) const {
                     "no foot touches the floor");
       continue;
     }
-    const Eigen::Vector2d com = core::CenterOfMass(model, X_world_link).head<2>();
-    const double distance = core::SignedDistanceToHull(core::ConvexHull2d(support), com);
+    const double distance =
+        core::SignedDistanceToHull(core::ConvexHull2d(support), tested_point(f));
     min_distance = std::min(min_distance, distance);
     if (distance < params_.margin_m) {
-      collector.Add("center_of_mass", f, t, distance, params_.margin_m, params_.margin_m - distance,
-                    "m", "centre of mass outside the support polygon");
+      collector.Add(dynamic ? "zero_moment_point" : "center_of_mass", f, t, distance,
+                    params_.margin_m, params_.margin_m - distance, "m",
+                    dynamic ? "zero-moment point outside the support polygon"
+                            : "centre of mass outside the support polygon");
     }
   }
   core::CheckOutcome outcome = Finish(name(), &collector);
   if (std::isfinite(min_distance)) outcome.figures["min_support_margin_m"] = min_distance;
+  char note[160];
+  if (dynamic) {
+    std::snprintf(note, sizeof(note),
+                  "dynamic: cart-table zero-moment point from the centre-of-mass acceleration "
+                  "over +/-%d frame(s)",
+                  m);
+  } else {
+    std::snprintf(note, sizeof(note), "quasi-static: centre of mass over the support");
+  }
+  outcome.notes.push_back(note);
   return outcome;
 }
 

@@ -39,9 +39,13 @@ class GroundCheck final : public core::Check {
   core::SafetyConfig::Ground params_;
 };
 
-/// `balance`: quasi-static balance. At every frame the centre of mass, projected on the floor,
-/// must lie inside the convex hull of the foot points touching the floor (by the margin);
-/// a frame where no foot touches the floor fails too.
+/// `balance`: at every frame a point must lie inside the convex hull of the foot points touching
+/// the floor (by the margin); a frame where no foot touches the floor fails too. The point is
+/// the centre of mass projected on the floor (quasi-static balance) for a motion without a base
+/// trajectory; a motion with one (walking, turning) is judged dynamically, by the cart-table
+/// zero-moment point of its centre of mass (SafetyConfig::Balance::zmp_window_s), so a gait
+/// whose centre of mass swings over the support foot passes single support while leaning out
+/// over one foot, or lifting a foot with the centre of mass elsewhere, still fails.
 class BalanceCheck final : public core::Check {
  public:
   BalanceCheck(core::SafetyConfig::Balance params, std::vector<std::string> foot_links)

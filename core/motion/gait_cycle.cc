@@ -23,7 +23,7 @@ constexpr double kGravity_m_s2 = 9.81;
 // the frame rate.
 constexpr double kPathAlong = 1.0;
 constexpr double kPathAcross = 0.1;
-constexpr double kZmpAlong = 0.1;
+constexpr double kZmpAlong = 1.0;
 constexpr double kZmpAcross = 1.0;
 constexpr double kJerk_s3 = 1e-3;
 // A walk too short for two steps at min_step_duration_s shortens its transitions to this (s).

@@ -51,6 +51,12 @@ struct SafetyConfig {
     double contact_distance_m = 0.005;
     /// The centre of mass must lie at least this far inside the support polygon (m).
     double margin_m = 0.0;
+    /// A motion with its own base trajectory (walking, turning) is judged dynamically: the
+    /// point tested is the cart-table zero-moment point p = c − c_z · c̈ / (g + c̈_z) of the
+    /// centre of mass c instead of its floor projection, with c̈ the second difference over
+    /// ±zmp_window_s / 2 (at least one frame; the motion at rest before its first and after its
+    /// last frame). 0 tests the floor projection for every motion (quasi-static only) (s).
+    double zmp_window_s = 0.1;
   } balance;
 
   struct PhysicsReplay {
