@@ -27,6 +27,7 @@ ground:
 balance:
   contact_distance_m: 0.005     # foot points this close to the floor support the robot
   margin_m: 0.0                 # centre of mass must be this far inside the support polygon
+  zmp_window_s: 0.1             # with a base trajectory: zero-moment point, c'' over +/-0.05 s (0: off)
 
 physics_replay:
   rate_hz: 120.0                # fixed time step of 1/120 s
