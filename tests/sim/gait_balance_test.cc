@@ -8,6 +8,7 @@
 #include "core/motion/gait_cycle.h"
 #include "core/robot/urdf_loader.h"
 #include "core/trajectory/joint_trajectory.h"
+#include "sim/checks.h"
 #include "sim/kinematic_checks.h"
 #include "sim/physics_replay.h"
 
@@ -114,6 +115,19 @@ TEST(GaitBalanceTest, LeaningFarOutOnOneFootTrips) {
   }
   EXPECT_FALSE(Balance(lift).passed);
   EXPECT_FALSE(Balance(lift, 0.0).passed);
+}
+
+TEST(GaitBalanceTest, RefusesANegativeZmpWindow) {
+  core::SafetyConfig config;
+  config.balance.zmp_window_s = -0.1;
+  try {
+    ValidateSafetyConfig(config, Humanoid());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("balance.zmp_window_s"), std::string::npos);
+  }
+  config.balance.zmp_window_s = 0.0;
+  EXPECT_NO_THROW(ValidateSafetyConfig(config, Humanoid()));
 }
 
 TEST(GaitBalanceTest, PhysicsReplayOfTheGait) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/motion/leg_ik.h"
+#include "core/motion/retarget.h"
 #include "core/robot/kinematics.h"
 #include "tests/core/motion/humanoid58_fixture.h"
 
@@ -259,6 +260,30 @@ TEST(LegIkTest, ReachesPosesOfItsOwnForwardKinematics) {
   EXPECT_THROW(LegIk(model, "nose", "left_knee_pitch_joint"), std::runtime_error);
   EXPECT_THROW(LegIk(model, "left_foot", "right_knee_pitch_joint"), std::runtime_error);
   EXPECT_THROW(LegIk(model, "neck", "head_yaw_joint"), std::runtime_error);  // 4 joints
+}
+
+TEST(GaitCycleTest, RetargetStepsInTheWalkingAndTurningSegmentsOfARealClip) {
+  const std::string path = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "third-party data absent: " << path;
+  const HumanMotion motion = ReadHumanMotion(path);
+  RetargetConfig config = testing::Humanoid58RetargetConfig();
+  config.ga.enabled = false;
+  const RetargetResult result =
+      Retarget(motion, Humanoid(), config, DetectJointMap(motion.skeleton));
+  int moving_steps = 0;
+  for (const GaitSegment& segment : result.segments) {
+    if (segment.mode == GaitMode::kStanding) {
+      EXPECT_EQ(segment.steps, 0);
+    } else {
+      moving_steps += segment.steps;
+    }
+  }
+  EXPECT_GE(moving_steps, 10);
+  EXPECT_THAT(result.notes, ::testing::Contains(HasSubstr("gait cycle in walking and turning")));
+  // The legs move: some frame bends a knee well past the stance.
+  const Eigen::VectorXd knee =
+      result.trajectory.positions.col(Humanoid().FindPosition("left_knee_pitch_joint"));
+  EXPECT_GT(knee.maxCoeff(), 0.5);
 }
 
 class GaitParametersTest : public ::testing::Test {
