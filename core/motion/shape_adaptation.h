@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/motion/gait_cycle.h"
 #include "core/motion/genetic_search.h"
 #include "core/motion/human_motion.h"
 #include "core/robot/robot_model.h"
@@ -70,6 +71,9 @@ struct RetargetConfig {
   /// Per segment: how far past its child point the check goes along the segment (m; the
   /// optional third value of a `segments` entry, 0 when absent): the hand beyond the wrist.
   std::vector<double> keep_out_extensions_m;
+  /// The kinematic gait that replaces the legs in walking and turning segments (`gait:`;
+  /// absent keys keep the GaitParameters defaults).
+  GaitParameters gait;
   /// Seed of the genetic search's random numbers (`seed:`): the same input, config and seed
   /// give the same output.
   uint64_t seed = 1;
