@@ -456,7 +456,9 @@ int RunScenario(const RunArgs& args) {
         core::BlendshapeReadOptions read;
         read.timecode_fps = core::kDetectTimecodeFps;  // as the scenario loader read it
         const core::BlendshapeTrack track = core::ReadBlendshapes(cue.blendshapes_csv, read);
-        const core::FaceMapResult result = core::MapFaceTrack(map, track, options);
+        // Mapped at the control rate, so the solver's rate bounds hold for the played track.
+        const core::FaceMapResult result = core::MapFaceTrack(
+            map, core::ResampleBlendshapeTrack(track, scenario.control_hz), options);
         core::BoundTrajectory servos = core::BindTrajectory(result.servos, *head);
         const double t_first = servos.times_s.front();
         for (double& t : servos.times_s) t -= t_first;

@@ -516,6 +516,38 @@ BlendshapeTrack ReadBlendshapes(const std::string& path, const BlendshapeReadOpt
   return ReadBlendshapeCsv(path, options);
 }
 
+BlendshapeTrack ResampleBlendshapeTrack(const BlendshapeTrack& track, double hz) {
+  if (!(hz > 0.0)) throw std::invalid_argument("ResampleBlendshapeTrack: hz must be > 0");
+  if (track.times_s.empty()) throw std::invalid_argument("ResampleBlendshapeTrack: empty track");
+  BlendshapeTrack out;
+  out.missing = track.missing;
+  out.source = track.source;
+  out.timecode_fps = track.timecode_fps;
+  const double start = track.times_s.front();
+  const double span = track.times_s.back() - start;
+  const int frames = static_cast<int>(std::floor(span * hz + 1e-9)) + 1;
+  const bool eyes = track.eye_angles_rad.rows() > 0;
+  out.values.resize(frames, track.values.cols());
+  out.eye_angles_rad.resize(eyes ? frames : 0, track.eye_angles_rad.cols());
+  size_t i = 0;
+  for (int f = 0; f < frames; ++f) {
+    const double t = start + f / hz;
+    out.times_s.push_back(t);
+    while (i + 1 < track.times_s.size() && track.times_s[i + 1] <= t) ++i;
+    const size_t j = std::min(i + 1, track.times_s.size() - 1);
+    const double dt = track.times_s[j] - track.times_s[i];
+    const double a = dt > 0.0 ? std::clamp((t - track.times_s[i]) / dt, 0.0, 1.0) : 0.0;
+    const auto ri = static_cast<Eigen::Index>(i);
+    const auto rj = static_cast<Eigen::Index>(j);
+    out.values.row(f) = (1.0 - a) * track.values.row(ri) + a * track.values.row(rj);
+    if (eyes) {
+      out.eye_angles_rad.row(f) =
+          (1.0 - a) * track.eye_angles_rad.row(ri) + a * track.eye_angles_rad.row(rj);
+    }
+  }
+  return out;
+}
+
 void WriteLiveLinkFaceCsv(const BlendshapeTrack& track, const std::string& path, double fps) {
   if (!(fps > 0.0)) throw std::invalid_argument("Live Link Face fps must be > 0");
   std::string out = "Timecode,BlendShapeCount";

@@ -75,6 +75,12 @@ BlendshapeTrack ReadBlendshapeJson(const std::string& path,
 /// other .csv → plain. Throws on any other extension.
 BlendshapeTrack ReadBlendshapes(const std::string& path, const BlendshapeReadOptions& options = {});
 
+/// The track resampled at `hz` from its first frame (frames k / hz while within its span, the
+/// last frame at or before its end), values and eye angles interpolated linearly. Mapping a
+/// track at the rate it will be played keeps the solver's speed and acceleration bounds true
+/// at that rate. Throws std::invalid_argument for hz ≤ 0 or an empty track.
+BlendshapeTrack ResampleBlendshapeTrack(const BlendshapeTrack& track, double hz);
+
 /// Writes a Live Link Face CSV (timecodes at `fps`, BlendShapeCount 61, the 52 PascalCase
 /// names, head and eye angles), so a MetaHuman/ARKit rig can preview the performance. Times
 /// are written as timecodes from 00:00:00:00.000, with the fraction of a frame after the dot.

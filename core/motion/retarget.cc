@@ -345,47 +345,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   if (options.smoothing_s > 0.0) {
     SmoothTrajectory(&out, static_cast<int>(std::lround(0.5 * options.smoothing_s * motion.fps)));
   }
-  if (options.acceleration_limits.size() > 0) {
-    if (options.acceleration_limits.size() != model.num_positions()) {
-      throw std::invalid_argument(
-          "Retarget: " + std::to_string(model.num_positions()) + " coordinates but " +
-          std::to_string(options.acceleration_limits.size()) + " acceleration limits");
-    }
-    MotionBounds bounds{model.lower_limits(), model.upper_limits(), model.velocity_limits(),
-                        options.acceleration_limits};
-    result.motion_limit = LimitJointMotion(&out, bounds, options.motion_limit_fraction);
-    result.motion_limit_run = true;
-    const MotionLimitReport& limited = result.motion_limit;
-    if (!limited.joints.empty()) {
-      std::string joints;
-      for (const std::string& j : limited.joints) joints += (joints.empty() ? "" : ", ") + j;
-      char text[240];
-      std::snprintf(text, sizeof(text),
-                    "acceleration pass re-solved %zu joint track(s), %d frame(s) changed by up "
-                    "to %.3f rad: worst acceleration %.2f -> %.2f x the limit, speed %.2f -> "
-                    "%.2f x: ",
-                    limited.joints.size(), limited.frames_changed, limited.max_change,
-                    limited.worst_acceleration_ratio_before, limited.worst_acceleration_ratio_after,
-                    limited.worst_speed_ratio_before, limited.worst_speed_ratio_after);
-      result.notes.push_back(text + joints);
-    }
-  }
-
-  // Marker errors of the output as written.
-  double sum_error = 0.0;
-  int count_error = 0;
-  for (int f = 0; f < frames; ++f) {
-    const std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
-    double frame_sum = 0.0;
-    marker_errors(bases[static_cast<size_t>(f)].ToIsometry(), out.positions.row(f).transpose(),
-                  targets, &frame_sum, &result.max_error_m);
-    result.frame_error_m.push_back(
-        targets.empty() ? 0.0 : frame_sum / static_cast<double>(targets.size()));
-    sum_error += frame_sum;
-    count_error += static_cast<int>(targets.size());
-  }
-  result.mean_error_m = count_error > 0 ? sum_error / count_error : 0.0;
-
+  const auto upper_body_bases = bases;
   // Lower body: the robot's gait for each segment (core/motion/gait_cycle.h). Standing keeps
   // the stance; walking and turning get the gait cycle's legs and base, the pelvis path kept.
   // It runs after the upper body, whose joints do not depend on where the base stands.
@@ -433,6 +393,49 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
                              "pelvis path (assisted in the replay)");
     }
   }
+  // The acceleration pass last, over every joint: the legs of the gait cycle too.
+  if (options.acceleration_limits.size() > 0) {
+    if (options.acceleration_limits.size() != model.num_positions()) {
+      throw std::invalid_argument(
+          "Retarget: " + std::to_string(model.num_positions()) + " coordinates but " +
+          std::to_string(options.acceleration_limits.size()) + " acceleration limits");
+    }
+    MotionBounds bounds{model.lower_limits(), model.upper_limits(), model.velocity_limits(),
+                        options.acceleration_limits};
+    result.motion_limit = LimitJointMotion(&out, bounds, options.motion_limit_fraction);
+    result.motion_limit_run = true;
+    const MotionLimitReport& limited = result.motion_limit;
+    if (!limited.joints.empty()) {
+      std::string joints;
+      for (const std::string& j : limited.joints) joints += (joints.empty() ? "" : ", ") + j;
+      char text[240];
+      std::snprintf(text, sizeof(text),
+                    "acceleration pass re-solved %zu joint track(s), %d frame(s) changed by up "
+                    "to %.3f rad: worst acceleration %.2f -> %.2f x the limit, speed %.2f -> "
+                    "%.2f x: ",
+                    limited.joints.size(), limited.frames_changed, limited.max_change,
+                    limited.worst_acceleration_ratio_before, limited.worst_acceleration_ratio_after,
+                    limited.worst_speed_ratio_before, limited.worst_speed_ratio_after);
+      result.notes.push_back(text + joints);
+    }
+  }
+
+  // Marker errors of the output as written, against the base the upper body was solved on
+  // (the gait's sway and crouch move the whole body, not the pose relative to the pelvis).
+  double sum_error = 0.0;
+  int count_error = 0;
+  for (int f = 0; f < frames; ++f) {
+    const std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
+    double frame_sum = 0.0;
+    marker_errors(upper_body_bases[static_cast<size_t>(f)].ToIsometry(),
+                  out.positions.row(f).transpose(), targets, &frame_sum, &result.max_error_m);
+    result.frame_error_m.push_back(
+        targets.empty() ? 0.0 : frame_sum / static_cast<double>(targets.size()));
+    sum_error += frame_sum;
+    count_error += static_cast<int>(targets.size());
+  }
+  result.mean_error_m = count_error > 0 ? sum_error / count_error : 0.0;
+
   out.base_poses = std::move(bases);
   if (options.fps > 0.0 && std::abs(options.fps - motion.fps) > 1e-9) {
     out = Resample(out, options.fps);

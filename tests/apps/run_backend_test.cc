@@ -23,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::string Binary() { return std::string(REHEARSE_BINARY_DIR) + "/bin/rehearse"; }
 std::string Scenario(const std::string& name) {
@@ -148,21 +149,21 @@ TEST_F(RunBackendTest, BodyAndFaceStreamAtOnceToTheEmulatorsBesidesTheFiles) {
   const std::string pty = face.WaitFor(std::regex("^(/dev/pts/[0-9]+)\n"), 20000);
   ASSERT_FALSE(pty.empty()) << face.output();
   ASSERT_FALSE(face.WaitFor(std::regex("Ctrl-C stops"), 5000).empty());
-  // The consoling scenario: the humanoid with the head on its neck. Its face track steps from
-  // neutral to the first frame of its cue (the gate's velocity check fails there), so --force;
-  // the governor limits it on the way to the board. The watchdogs keep a margin over a loaded
-  // machine's stalls of one process (see play_command_test.cc).
+  // The consoling scenario: the humanoid with the head on its neck. Both tracks pass the gate
+  // (the face track ramps into and out of its cue), so nothing needs --force. The watchdogs
+  // keep a margin over a loaded machine's stalls of one process (see play_command_test.cc).
   const RunResult run =
       Rehearse({"run", Scenario("consoling.yaml"), "-o", dir_.string(), "--no-render",
                 "--no-progress", "--backend", "udp://127.0.0.1:" + port, "--face-backend",
-                "serial:" + pty, "--force", "--watchdog-ms", "1000", "--board-watchdog-ms", "1000"},
+                "serial:" + pty, "--watchdog-ms", "1000", "--board-watchdog-ms", "1000"},
                120000);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output,
               HasSubstr("body: playing on udp://127.0.0.1:" + port + " at 500 Hz in real time"));
   EXPECT_THAT(run.output, HasSubstr("face: playing on serial:" + pty + " at 100 Hz in real time"));
-  EXPECT_THAT(run.output, HasSubstr("safety gate: FAIL: joint_velocity"));
-  EXPECT_THAT(run.output, HasSubstr("warning: streaming the face track that failed the gate"));
+  EXPECT_THAT(run.output, ::testing::ContainsRegex("face track: bionic_head25, [0-9]+ frames, "
+                                                   "[0-9.]+ s; safety gate: pass"));
+  EXPECT_THAT(run.output, Not(HasSubstr("failed the gate")));
   EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies, 0 missing"));
   EXPECT_THAT(run.output, ::testing::ContainsRegex("face link +[1-9][0-9]* telemetry, 0 CRC"));
   // The video is not made, the files are, and the report's path is the last line.
@@ -198,19 +199,33 @@ TEST_F(RunBackendTest, BodyAndFaceStreamAtOnceToTheEmulatorsBesidesTheFiles) {
   EXPECT_THAT(joints.output(), ::testing::ContainsRegex("stopped: [1-9][0-9]* commands"));
 }
 
-TEST_F(RunBackendTest, AFailingFaceTrackIsRefusedWithoutForceAndNothingIsStreamed) {
-  // A dry run: nothing would be opened anyway; the refusal comes before.
-  const RunResult run =
-      Rehearse({"run", Scenario("consoling.yaml"), "-o", dir_.string(), "--no-render",
-                "--no-progress", "--face-backend", "serial:/dev/null", "--backend-dry-run"},
-               120000);
+TEST_F(RunBackendTest, AFailingTrackIsRefusedWithoutForceAndNothingIsStreamed) {
+  // A body motion past the head's joint limit, rendered with its violations: the files are
+  // written, but the track goes to no device without --force.
+  const std::string motion =
+      (fs::path(REHEARSE_ASSET_DIR) / "motions" / "examples" / "head_past_limit.csv").string();
+  const fs::path scenario = dir_ / "failing.yaml";
+  std::ofstream(scenario) << "name: failing\nrobots: [humanoid58]\non_violation: "
+                             "render_with_violations\nrates: {control_hz: 50, render_fps: 10}\n"
+                             "turns:\n  - motion: {file: "
+                          << motion << "}\n";
+  const RunResult run = Rehearse({"run", scenario.string(), "-o", dir_.string(), "--no-render",
+                                  "--no-progress", "--backend", "sim"},
+                                 120000);
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("refused: the face track failed the safety gate"));
-  EXPECT_THAT(run.output, ::testing::Not(HasSubstr("playing on")));
+  EXPECT_THAT(run.output, HasSubstr("refused: the body track failed the safety gate"));
+  EXPECT_THAT(run.output, Not(HasSubstr("playing on")));
   const nlohmann::json backends = Report()["backends"];
   ASSERT_EQ(backends.size(), 1u);
   EXPECT_TRUE(backends[0]["refused"].get<bool>());
   EXPECT_FALSE(backends[0]["finished"].get<bool>());
+  // With --force it plays, within the governor's limits.
+  const RunResult forced = Rehearse({"run", scenario.string(), "-o", dir_.string(), "--no-render",
+                                     "--no-progress", "--backend", "sim", "--force"},
+                                    120000);
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_THAT(forced.output, HasSubstr("warning: streaming the body track that failed the gate"));
+  EXPECT_THAT(forced.output, HasSubstr("body: playing on sim"));
 }
 
 TEST_F(RunBackendTest, TheBodyTrackOnSimAndADryRunOfAJointController) {

@@ -274,7 +274,9 @@ TEST_F(RunCommandTest, MapsTheFaceOntoTheHeadMountedOnTheHumanoid) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const json report = json::parse(ReadAll(out / "report.json"));
   ASSERT_EQ(report["face"].size(), 1u);
-  EXPECT_EQ(report["face"][0]["frames"], 241) << "8 s of Live Link Face at 30 frames/s";
+  EXPECT_EQ(report["face"][0]["frames"], 401)
+      << "8 s of Live Link Face (30 frames/s) mapped at the 50-Hz control rate";
+  EXPECT_TRUE(report["face_verdict"]["passed"].get<bool>()) << report["face_verdict"].dump();
   EXPECT_NEAR(report["face"][0]["duration_s"].get<double>(), 8.0, 1e-6);
   const core::JointTrajectory face =
       core::ReadTrajectoryCsv((out / "face_trajectory.csv").string());
