@@ -232,26 +232,26 @@ int RunScenario(const RunArgs& args) {
       gates[i].checked = true;
     }
     ProgressBar bar("gate", "motions", progress_on);
-    std::vector<size_t> todo;
+    std::vector<size_t> pending;
     for (size_t i = 0; i < num_turns; ++i) {
-      if (gates[i].checked) todo.push_back(i);
+      if (gates[i].checked) pending.push_back(i);
     }
     std::atomic<size_t> next{0};
     std::atomic<long long> done{0};
     std::mutex mutex;
     const auto worker = [&] {
-      for (size_t k = next++; k < todo.size(); k = next++) {
-        TurnGate& g = gates[todo[k]];
+      for (size_t k = next++; k < pending.size(); k = next++) {
+        TurnGate& g = gates[pending[k]];
         try {
           g.verdict = gate.Run({*body, *g.motion});
         } catch (const std::exception& e) {
           g.error = e.what();
         }
         const std::lock_guard<std::mutex> lock(mutex);
-        bar.Update(++done, static_cast<long long>(todo.size()));
+        bar.Update(++done, static_cast<long long>(pending.size()));
       }
     };
-    const int threads = std::clamp(args.jobs, 1, std::max(1, static_cast<int>(todo.size())));
+    const int threads = std::clamp(args.jobs, 1, std::max(1, static_cast<int>(pending.size())));
     std::vector<std::thread> pool;
     for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
     worker();
