@@ -159,19 +159,25 @@ TEST(RetargetTest, GeneticSearchIsSeededAndDoesNotLoseAccuracy) {
   ExpectWithinPositionAndVelocityLimits(a.trajectory);
 }
 
-TEST(RetargetTest, AJumpInTheInputIsSpreadAtTheAllowedSpeedAndReported) {
-  // The arm swings from one side to the other within a frame: beyond human speed, so the
-  // joint-speed pass acts, and says so.
+// 60 frames at 30 fps of humanoid58's own motion whose right arm jumps straight forward at
+// frame 30: beyond human speed.
+HumanMotion ArmJumpingForward() {
   HumanMotion motion = RobotAsHuman(60, 30.0);
   const int elbow = motion.skeleton.Find("right_elbow");
   const int wrist = motion.skeleton.Find("right_wrist");
   const int shoulder = motion.skeleton.Find("right_shoulder");
   for (int f = 30; f < 60; ++f) {
     Eigen::Matrix3Xd& p = motion.positions_m[static_cast<size_t>(f)];
-    // Arm straight forward.
     p.col(elbow) = p.col(shoulder) + Eigen::Vector3d(0.25, 0.0, 0.0);
     p.col(wrist) = p.col(shoulder) + Eigen::Vector3d(0.5, 0.0, 0.0);
   }
+  return motion;
+}
+
+TEST(RetargetTest, AJumpInTheInputIsSpreadAtTheAllowedSpeedAndReported) {
+  // The arm swings from one side to the other within a frame: beyond human speed, so the
+  // joint-speed pass acts, and says so.
+  HumanMotion motion = ArmJumpingForward();
   const RetargetResult result =
       Retarget(motion, Humanoid(), Config(), DetectJointMap(motion.skeleton));
   EXPECT_GT(result.speed_limit.frames_limited, 0);
@@ -195,15 +201,7 @@ double WorstAcceleration(const JointTrajectory& out, double limit) {
 TEST(RetargetTest, AJumpMeetsTheGatesAccelerationLimitWhenGiven) {
   // A limit stricter than the gate's default (which the speed pass and the smoothing already
   // meet at 30 fps here), so that the acceleration pass has to act.
-  HumanMotion motion = RobotAsHuman(60, 30.0);
-  const int elbow = motion.skeleton.Find("right_elbow");
-  const int wrist = motion.skeleton.Find("right_wrist");
-  const int shoulder = motion.skeleton.Find("right_shoulder");
-  for (int f = 30; f < 60; ++f) {
-    Eigen::Matrix3Xd& p = motion.positions_m[static_cast<size_t>(f)];
-    p.col(elbow) = p.col(shoulder) + Eigen::Vector3d(0.25, 0.0, 0.0);
-    p.col(wrist) = p.col(shoulder) + Eigen::Vector3d(0.5, 0.0, 0.0);
-  }
+  HumanMotion motion = ArmJumpingForward();
   const JointMap map = DetectJointMap(motion.skeleton);
   const RetargetResult plain = Retarget(motion, Humanoid(), Config(), map);
   EXPECT_GT(WorstAcceleration(plain.trajectory, 40.0), 1.0);  // the speed pass and smoothing alone
