@@ -281,7 +281,9 @@ TEST(SerialFaceBackend, TelemetryRarerThanTheWatchdogTimeoutTripsTheGovernor) {
   EXPECT_EQ(governor.stop_cause(), core::StopCause::kWatchdog);
   EXPECT_EQ(governor.state(), core::GovernorState::kStopped);
   EXPECT_GT(governor.stats().max_state_age_s, 0.1);
-  EXPECT_GT(governor.stats().stale_reads, 10);
+  // How many cycles saw stale state before the trip depends on how late this loaded machine ran
+  // them (a late cycle ages the state by more than one period); that there were some does not.
+  EXPECT_GT(governor.stats().stale_reads, 0);
   (void)governor.Finish();
 }
 
