@@ -17,7 +17,7 @@ void PrintRetargetFigures(const core::RetargetResult& result);
 
 /// The figures as JSON: segments, errors (m), ga {enabled, seed, stages [{name, mean_f_before,
 /// mean_f_after}], frames_searched, mean_rounds, evaluations}, speed_limit,
-/// acceleration_limit, notes,
+/// acceleration_limit, path_retiming, notes,
 /// output_frames. Per-frame errors are left to the caller.
 nlohmann::json RetargetFiguresJson(const core::RetargetResult& result);
 

@@ -118,7 +118,8 @@ GaitParameters LoadGaitParameters(const std::string& file, const YAML::Node& nod
   YamlCheckMap(at, node,
                {"step_length_m", "step_width_m", "step_duration_s", "min_step_duration_s",
                 "double_support_fraction", "swing_height_m", "max_turn_per_step_rad", "crouch_m",
-                "transition_s", "sway", "legs"});
+                "transition_s", "min_step_width_m", "max_speed_m_s", "max_side_speed_m_s",
+                "max_yaw_rate_rad_s", "catch_up_rate", "sway", "legs"});
   struct Entry {
     const char* key;
     double* value;
@@ -136,6 +137,11 @@ GaitParameters LoadGaitParameters(const std::string& file, const YAML::Node& nod
       {"max_turn_per_step_rad", &p.max_turn_per_step_rad, 0.0, 1.5, true},
       {"crouch_m", &p.crouch_m, 0.0, 0.5, false},
       {"transition_s", &p.transition_s, 0.0, 5.0, true},
+      {"min_step_width_m", &p.min_step_width_m, 0.0, 1.0, false},
+      {"max_speed_m_s", &p.max_speed_m_s, 0.0, 5.0, true},
+      {"max_side_speed_m_s", &p.max_side_speed_m_s, 0.0, 5.0, true},
+      {"max_yaw_rate_rad_s", &p.max_yaw_rate_rad_s, 0.0, 10.0, true},
+      {"catch_up_rate", &p.catch_up_rate, 1.0, 10.0, false},
   };
   for (const Entry& e : entries) {
     if (node[e.key]) *e.value = Check(file, node[e.key], e.key, e.min, e.max, e.min_exclusive);
@@ -144,6 +150,31 @@ GaitParameters LoadGaitParameters(const std::string& file, const YAML::Node& nod
     YamlFail(YamlAt{file, "gait.min_step_duration_s"},
              node["min_step_duration_s"] ? node["min_step_duration_s"] : node,
              "expected at most step_duration_s");
+  }
+  if (p.min_step_width_m > p.step_width_m) {
+    YamlFail(YamlAt{file, "gait.min_step_width_m"},
+             node["min_step_width_m"] ? node["min_step_width_m"] : node,
+             "expected at most step_width_m");
+  }
+  // The re-timed path must be one the steps can keep up with.
+  const double fastest_walk = p.step_length_m / p.min_step_duration_s;
+  const double fastest_turn = p.max_turn_per_step_rad / p.min_step_duration_s;
+  if (p.max_speed_m_s > fastest_walk + 1e-12) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "expected at most step_length_m / min_step_duration_s = %.3f m/s, found %g",
+                  fastest_walk, p.max_speed_m_s);
+    YamlFail(YamlAt{file, "gait.max_speed_m_s"},
+             node["max_speed_m_s"] ? node["max_speed_m_s"] : node, text);
+  }
+  if (p.max_yaw_rate_rad_s > fastest_turn + 1e-12) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "expected at most max_turn_per_step_rad / min_step_duration_s = %.3f rad/s, "
+                  "found %g",
+                  fastest_turn, p.max_yaw_rate_rad_s);
+    YamlFail(YamlAt{file, "gait.max_yaw_rate_rad_s"},
+             node["max_yaw_rate_rad_s"] ? node["max_yaw_rate_rad_s"] : node, text);
   }
   if (node["sway"]) {
     if (!node["sway"].IsScalar() || !YAML::convert<bool>::decode(node["sway"], p.sway)) {
@@ -234,13 +265,17 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     const int walk_last = segments[s1].last_frame;
     int a = walk_first;
     int b = walk_last;
+    // A standing segment between two walks lends each half of itself; one at the start or
+    // the end of the motion all of it.
     if (s0 > 0) {
       const GaitSegment& before = segments[s0 - 1];
-      a -= std::min(transition_frames, (before.last_frame - before.first_frame + 1) / 2);
+      const int length = before.last_frame - before.first_frame + 1;
+      a -= std::min(transition_frames, s0 == 1 ? length : length / 2);
     }
     if (s1 + 1 < segments.size()) {
       const GaitSegment& after = segments[s1 + 1];
-      b += std::min(transition_frames, (after.last_frame - after.first_frame + 1) / 2);
+      const int length = after.last_frame - after.first_frame + 1;
+      b += std::min(transition_frames, s1 + 2 == segments.size() ? length : length / 2);
     }
     const int n_frames = b - a + 1;
     s0 = s1 + 1;
@@ -314,7 +349,13 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     // The floor under the stance (z = 0 for a robot whose default pose stands on it).
     const double floor_z = base_a.position_m.z() + 0.5 * (X_root_stance[0].translation().z() +
                                                           X_root_stance[1].translation().z());
-    const int first_foot = heading_mean.back() - heading_mean.front() < -0.1 ? 1 : 0;
+    // The foot on the side the walk first goes to (turning or side-stepping) steps first, so
+    // that the feet open rather than cross: judged over the first second of the walk.
+    const size_t early = std::min(path_mean.size() - 1, static_cast<size_t>(std::lround(fps)));
+    const Eigen::Vector2d early_move = path_mean[early] - path_mean.front();
+    const double early_side = Rotate(-heading_mean.front(), early_move).y();
+    const double early_turn = heading_mean[early] - heading_mean.front();
+    const int first_foot = early_turn + early_side / params.step_width_m < -0.1 ? 1 : 0;
     const size_t first_step = result.steps.size();
     FootPose current[2] = {start[0], start[1]};
     for (int k = 1; k <= n; ++k) {
@@ -332,6 +373,23 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
         to = {
             p + Rotate(yaw, Eigen::Vector2d(stance_xy[step.foot].x(), side * params.step_width_m)),
             yaw + stance_yaw[step.foot]};
+      }
+      if (k < n) {
+        // Never crossing the stance foot: in its frame, the landing foot stays on its own side
+        // at least min_step_width_m across and turned at most max_turn_per_step_rad from it.
+        // (The last step brings the feet side by side at the end stance.)
+        const FootPose& other = current[1 - step.foot];
+        const double side = stance_xy[step.foot].y() >= stance_xy[1 - step.foot].y() ? 1.0 : -1.0;
+        Eigen::Vector2d local = Rotate(-other.yaw, to.xy - other.xy);
+        if (side * local.y() < params.min_step_width_m) {
+          local.y() = side * params.min_step_width_m;
+          ++result.footholds_moved;
+        }
+        const double relative = std::remainder(to.yaw - other.yaw, 2.0 * M_PI);
+        const double held =
+            std::clamp(relative, -params.max_turn_per_step_rad, params.max_turn_per_step_rad);
+        if (held != relative) ++result.footholds_moved;
+        to = {other.xy + Rotate(other.yaw, local), other.yaw + held};
       }
       step.from_xy = current[step.foot].xy;
       step.from_yaw_rad = current[step.foot].yaw;

@@ -29,6 +29,9 @@ struct GaitParameters {
   double step_length_m = 0.25;
   /// Distance between the sole centres across the path while walking (m).
   double step_width_m = 0.18;
+  /// Closest the sole centres come across the stance foot when a foot lands (m): footholds
+  /// of a side-step or a tight turn are moved out to it, never crossing over.
+  double min_step_width_m = 0.15;
   /// Nominal (and longest) duration of one step: single support of one foot, then double
   /// support (s).
   double step_duration_s = 0.6;
@@ -46,6 +49,17 @@ struct GaitParameters {
   double crouch_m = 0.06;
   /// Double support at the start and at the end of a walk: weight shift and crouch (s).
   double transition_s = 0.4;
+  /// Fastest the base walks (m/s) and turns (rad/s), sharing one budget (forward speed /
+  /// max_speed + sideways speed / max_side_speed + |yaw rate| / max_yaw_rate ≤ 1): a faster path is
+  /// re-timed, the robot walking it behind the human (core/motion/path_retime.h). At most
+  /// step_length_m / min_step_duration_s and max_turn_per_step_rad / min_step_duration_s.
+  double max_speed_m_s = 0.6;
+  double max_yaw_rate_rad_s = 0.8;
+  /// Fastest the base moves sideways (m/s), in the same budget.
+  double max_side_speed_m_s = 0.2;
+  /// Fastest the robot goes through the human's timeline while catching up (× the human's
+  /// pace, ≥ 1).
+  double catch_up_rate = 2.0;
   /// Lateral sway: the pelvis moves over the support foot so that the zero-moment point of the
   /// cart-table model stays on it (false: the pelvis follows the path exactly).
   bool sway = true;
@@ -85,6 +99,9 @@ struct GaitCycleResult {
   /// out of reach or a joint limit held the leg.
   double max_sole_error_m = 0.0;
   double max_sole_error_rad = 0.0;
+  /// Footholds moved out from or turned back toward the stance foot (min_step_width_m,
+  /// max_turn_per_step_rad).
+  int footholds_moved = 0;
   /// Longest step taken along the path (m).
   double longest_step_m = 0.0;
   /// Remarks (walks too short to step, steps longer than step_length_m).

@@ -354,18 +354,57 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   if (!moving) {
     result.notes.push_back("legs hold the standing stance");
   } else {
+    // The robot walks the pelvis path at its own pace: behind the human where the path is
+    // faster than the gait, catching up where the human slows or stands.
+    PathRetimeLimits limits;
+    limits.max_speed_m_s = config.gait.max_speed_m_s;
+    limits.max_side_speed_m_s = config.gait.max_side_speed_m_s;
+    limits.max_yaw_rate_rad_s = config.gait.max_yaw_rate_rad_s;
+    limits.catch_up_rate = config.gait.catch_up_rate;
+    limits.hold_s = config.gait.transition_s;
+    limits.smoothing_s = config.gait.step_duration_s;
+    result.retiming = RetimeBasePath(result.segments, motion.fps, limits, &bases);
+    const PathRetiming& timing = result.retiming;
+    if (timing.retimed) {
+      // A changing pace turns the heading's speed changes into new ones: held to the same
+      // limits again.
+      std::vector<double> robot_yaw;
+      for (const BasePose& base : bases) {
+        const Eigen::Matrix3d R = base.orientation.toRotationMatrix();
+        robot_yaw.push_back(std::atan2(R(1, 0), R(0, 0)));
+      }
+      RetargetOptions limit_only = options;
+      limit_only.base_heading_smoothing_s = 0.0;
+      std::vector<std::string> unused;
+      robot_yaw = BaseHeading(robot_yaw, motion.fps, limit_only, &unused);
+      for (size_t f = 0; f < bases.size(); ++f) {
+        bases[f].orientation = Eigen::AngleAxisd(robot_yaw[f], Eigen::Vector3d::UnitZ());
+      }
+    }
+    char text[240];
+    if (timing.retimed) {
+      std::snprintf(text, sizeof(text),
+                    "base path re-timed to the gait's %.2f m/s and %.2f rad/s (the path asked up "
+                    "to %.1fx that): the robot walks up to %.2f s / %.2f m behind the human and "
+                    "ends %.2f s / %.2f m short of it",
+                    limits.max_speed_m_s, limits.max_yaw_rate_rad_s, timing.worst_demand,
+                    timing.max_lag_s, timing.max_lag_m, timing.end_lag_s, timing.end_short_m);
+      result.notes.push_back(text);
+    }
     try {
       const GaitCycleResult gait =
-          ApplyGaitCycle(model, config.gait, result.segments, motion.fps, &bases, &out.positions);
-      for (size_t s = 0; s < result.segments.size(); ++s) {
-        result.segments[s].steps = gait.steps_per_segment[s];
+          ApplyGaitCycle(model, config.gait, timing.segments, motion.fps, &bases, &out.positions);
+      for (size_t s = 0; s < timing.segments.size(); ++s) {
+        const int source = timing.source_segment[s];
+        if (source >= 0)
+          result.segments[static_cast<size_t>(source)].steps += gait.steps_per_segment[s];
       }
-      char text[200];
       std::snprintf(text, sizeof(text),
-                    "gait cycle in walking and turning segments: %zu steps, longest %.2f m, worst "
-                    "sole error %.1f mm / %.2f rad",
-                    gait.steps.size(), gait.longest_step_m, 1000.0 * gait.max_sole_error_m,
-                    gait.max_sole_error_rad);
+                    "gait cycle in walking and turning segments: %zu steps (%d foothold(s) kept "
+                    "from crossing the stance foot), longest %.2f m, worst sole error %.1f mm / "
+                    "%.2f rad",
+                    gait.steps.size(), gait.footholds_moved, gait.longest_step_m,
+                    1000.0 * gait.max_sole_error_m, gait.max_sole_error_rad);
       result.notes.push_back(text);
       result.notes.insert(result.notes.end(), gait.notes.begin(), gait.notes.end());
       // Footholds out of reach (a path faster than the gait) can snap a leg: the same speed

@@ -6,6 +6,7 @@
 #include "core/motion/acceleration_limit.h"
 #include "core/motion/gait.h"
 #include "core/motion/human_motion.h"
+#include "core/motion/path_retime.h"
 #include "core/motion/shape_adaptation.h"
 #include "core/motion/speed_limit.h"
 #include "core/robot/robot_model.h"
@@ -90,6 +91,8 @@ struct RetargetResult {
   /// What the final speed-and-acceleration pass changed (options.acceleration_limits).
   bool motion_limit_run = false;
   MotionLimitReport motion_limit;
+  /// How the base path was re-timed to the gait's pace (walking motions only).
+  PathRetiming retiming;
   /// Remarks for the report (e.g. which gait the legs got).
   std::vector<std::string> notes;
 };

@@ -102,6 +102,14 @@ seed: 1
 #   most max_turn_per_step_rad per step; swing_height_m lifts the sole. With sway the base moves
 #   over the support foot (cart-table zero-moment point on it). legs: the sole-centre marker and
 #   the knee of each leg (the chain from the pelvis to the marker's link is the leg, 6 joints).
+#   A landing foot never comes closer across the stance foot than min_step_width_m, nor turns
+#   more than max_turn_per_step_rad from it (side-steps and tight turns open the feet instead
+#   of crossing them). The base walks the pelvis path at most max_speed_m_s forward,
+#   max_side_speed_m_s sideways and max_yaw_rate_rad_s turning, one shared budget; a faster
+#   path is re-timed: the robot follows it later (never ahead of the human), catches up at up
+#   to catch_up_rate x the human's pace where the human slows or stands, waits transition_s
+#   before its first step when the motion starts on the move and stops transition_s before the
+#   end when still walking (the report's path_retiming says how far behind it was).
 #   Every key is optional; the values below are the defaults.
 gait:
   step_length_m: 0.25
@@ -113,6 +121,11 @@ gait:
   max_turn_per_step_rad: 0.35
   crouch_m: 0.06
   transition_s: 0.4
+  min_step_width_m: 0.15
+  max_speed_m_s: 0.6
+  max_side_speed_m_s: 0.2
+  max_yaw_rate_rad_s: 0.8
+  catch_up_rate: 2.0
   sway: true
   legs:
     left: {foot_marker: left_foot, knee: left_knee_pitch_joint}

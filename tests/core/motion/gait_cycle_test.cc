@@ -112,6 +112,29 @@ TEST(GaitCycleTest, FootstepsFollowThePathAlternateAndNeverCross) {
   }
 }
 
+TEST(GaitCycleTest, ASideStepOpensTheFeetInsteadOfCrossingThem) {
+  // 0.5 m to the left in 2 s: the left foot leads, and no landing foot comes closer across the
+  // stance foot than min_step_width_m. Without the foothold rule the right foot, placed at the
+  // base's later position, landed left of the left foot.
+  Walk walk = MakeWalk(1.0, 2.0, GaitMode::kWalking,
+                       [](double t) { return Eigen::Vector3d(0.0, 0.25 * t, 0.0); });
+  const GaitParameters params;
+  const GaitCycleResult result =
+      ApplyGaitCycle(Humanoid(), params, walk.segments, kFps, &walk.bases, &walk.q);
+  ASSERT_GE(result.steps.size(), 3u);
+  EXPECT_EQ(result.steps.front().foot, 0);
+  EXPECT_GT(result.footholds_moved, 0);
+  const auto left = Soles(walk, "left_foot");
+  const auto right = Soles(walk, "right_foot");
+  for (size_t f = 0; f < left.size(); ++f) {
+    EXPECT_GT(left[f].translation().y() - right[f].translation().y(),
+              params.min_step_width_m - 0.01)
+        << "frame " << f;
+  }
+  EXPECT_NEAR(left.back().translation().y(), 0.5 + 0.09, 0.03);
+  EXPECT_NEAR(right.back().translation().y(), 0.5 - 0.09, 0.03);
+}
+
 TEST(GaitCycleTest, StanceFeetStayFlatAndStillAndSwingFeetClearTheFloor) {
   Walk walk = StraightWalk();
   const GaitParameters params;
@@ -324,6 +347,15 @@ TEST_F(GaitParametersTest, ReadsTheKeysAndRefusesBadOnes) {
               HasSubstr("gait.double_support_fraction"));
   EXPECT_THAT(Error("gait:\n  sway: maybe\n"), HasSubstr("gait.sway"));
   EXPECT_THAT(Error("gait:\n  step_duration_s: 0.3\n"), HasSubstr("gait.min_step_duration_s"));
+  // The re-timed pace must be one the steps can walk (0.25 m / 0.35 s = 0.714 m/s).
+  EXPECT_THAT(Error("gait:\n  max_speed_m_s: 0.9\n"),
+              HasSubstr("key 'gait.max_speed_m_s': expected at most step_length_m / "
+                        "min_step_duration_s = 0.714 m/s, found 0.9"));
+  EXPECT_THAT(Error("gait:\n  max_yaw_rate_rad_s: 2\n"), HasSubstr("gait.max_yaw_rate_rad_s"));
+  EXPECT_THAT(Error("gait:\n  min_step_width_m: 0.3\n"),
+              HasSubstr("key 'gait.min_step_width_m': expected at most step_width_m"));
+  EXPECT_THAT(Error("gait:\n  catch_up_rate: 0.5\n"), HasSubstr("gait.catch_up_rate"));
+  EXPECT_DOUBLE_EQ(Load("gait:\n  max_side_speed_m_s: 0.1\n").gait.max_side_speed_m_s, 0.1);
   EXPECT_THAT(Error("gait:\n  legs:\n    left: {foot_marker: nose}\n"),
               HasSubstr("has no marker 'nose'"));
   EXPECT_THAT(Error("gait:\n  legs:\n    left: {knee: right_knee_pitch_joint}\n"),
