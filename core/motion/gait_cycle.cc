@@ -23,7 +23,7 @@ constexpr double kGravity_m_s2 = 9.81;
 // the frame rate.
 constexpr double kPathAlong = 1.0;
 constexpr double kPathAcross = 0.1;
-constexpr double kZmpAlong = 1.0;
+constexpr double kZmpAlong = 2.0;
 constexpr double kZmpAcross = 1.0;
 constexpr double kJerk_s3 = 1e-3;
 // A walk too short for two steps at min_step_duration_s shortens its transitions to this (s).
@@ -119,7 +119,7 @@ GaitParameters LoadGaitParameters(const std::string& file, const YAML::Node& nod
                {"step_length_m", "step_width_m", "step_duration_s", "min_step_duration_s",
                 "double_support_fraction", "swing_height_m", "max_turn_per_step_rad", "crouch_m",
                 "transition_s", "min_step_width_m", "max_speed_m_s", "max_side_speed_m_s",
-                "max_yaw_rate_rad_s", "catch_up_rate", "sway", "legs"});
+                "max_yaw_rate_rad_s", "catch_up_rate", "sway", "balance_standing", "legs"});
   struct Entry {
     const char* key;
     double* value;
@@ -176,10 +176,12 @@ GaitParameters LoadGaitParameters(const std::string& file, const YAML::Node& nod
     YamlFail(YamlAt{file, "gait.max_yaw_rate_rad_s"},
              node["max_yaw_rate_rad_s"] ? node["max_yaw_rate_rad_s"] : node, text);
   }
-  if (node["sway"]) {
-    if (!node["sway"].IsScalar() || !YAML::convert<bool>::decode(node["sway"], p.sway)) {
-      YamlFail(YamlAt{file, "gait.sway"}, node["sway"],
-               "expected true or false, found " + YamlFound(node["sway"]));
+  for (const auto& [key, value] : {std::pair<const char*, bool*>{"sway", &p.sway},
+                                   {"balance_standing", &p.balance_standing}}) {
+    if (!node[key]) continue;
+    if (!node[key].IsScalar() || !YAML::convert<bool>::decode(node[key], *value)) {
+      YamlFail(YamlAt{file, std::string("gait.") + key}, node[key],
+               "expected true or false, found " + YamlFound(node[key]));
     }
   }
   if (node["legs"]) {
@@ -250,7 +252,19 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
   const double dt = 1.0 / fps;
   std::vector<Eigen::Isometry3d> X_world_link;
 
-  // Runs of walking and turning segments: one walk each.
+  // Runs of walking and turning segments: one walk each. The weight shift and crouch before
+  // the first step (and the rise after the last) take place in the standing frames next to the
+  // walk: a standing segment between two walks lends each half of itself, one at the start or
+  // the end of the motion all of it.
+  struct Window {
+    int a = 0;  // first and last frame, transitions included
+    int b = 0;
+    int walk_first = 0;  // first and last frame of the walking and turning segments
+    int walk_last = 0;
+    bool standing = false;
+  };
+  std::vector<Window> windows;
+  const int transition_frames = static_cast<int>(std::lround(params.transition_s * fps));
   for (size_t s0 = 0; s0 < segments.size();) {
     if (segments[s0].mode == GaitMode::kStanding) {
       ++s0;
@@ -258,27 +272,44 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     }
     size_t s1 = s0;
     while (s1 + 1 < segments.size() && segments[s1 + 1].mode != GaitMode::kStanding) ++s1;
-    // The weight shift and crouch before the first step (and the rise after the last) take
-    // place in the standing frames next to the walk, up to half of that standing segment.
-    const int transition_frames = static_cast<int>(std::lround(params.transition_s * fps));
-    const int walk_first = segments[s0].first_frame;
-    const int walk_last = segments[s1].last_frame;
-    int a = walk_first;
-    int b = walk_last;
-    // A standing segment between two walks lends each half of itself; one at the start or
-    // the end of the motion all of it.
+    Window w;
+    w.walk_first = segments[s0].first_frame;
+    w.walk_last = segments[s1].last_frame;
+    w.a = w.walk_first;
+    w.b = w.walk_last;
     if (s0 > 0) {
       const GaitSegment& before = segments[s0 - 1];
       const int length = before.last_frame - before.first_frame + 1;
-      a -= std::min(transition_frames, s0 == 1 ? length : length / 2);
+      w.a -= std::min(transition_frames, s0 == 1 ? length : length / 2);
     }
     if (s1 + 1 < segments.size()) {
       const GaitSegment& after = segments[s1 + 1];
       const int length = after.last_frame - after.first_frame + 1;
-      b += std::min(transition_frames, s1 + 2 == segments.size() ? length : length / 2);
+      w.b += std::min(transition_frames, s1 + 2 == segments.size() ? length : length / 2);
     }
-    const int n_frames = b - a + 1;
+    windows.push_back(w);
     s0 = s1 + 1;
+  }
+  // With sway, the standing frames between (and around) the walks balance too: the feet stay,
+  // the base keeps the zero-moment point of the upper body's motion over them.
+  if (params.sway && params.balance_standing) {
+    std::vector<Window> all;
+    int next = 0;
+    for (const Window& w : windows) {
+      if (w.a > next) all.push_back({next, w.a - 1, next, w.a - 1, true});
+      all.push_back(w);
+      next = w.b + 1;
+    }
+    if (next < frames) all.push_back({next, frames - 1, next, frames - 1, true});
+    windows = std::move(all);
+  }
+
+  for (const Window& window : windows) {
+    const int walk_first = window.walk_first;
+    const int walk_last = window.walk_last;
+    const int a = window.a;
+    const int b = window.b;
+    const int n_frames = b - a + 1;
     const double t_a = a * dt;
     const double t_b = b * dt;
     const double duration = t_b - t_a;
@@ -325,7 +356,9 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
       }
     }
     char note[200];
-    if (n < 2) {
+    if (window.standing) {
+      n = 0;
+    } else if (n < 2) {
       std::snprintf(note, sizeof(note),
                     "walk at %.2f-%.2f s too short to step: the feet stay where they stood", t_a,
                     t_b);
@@ -445,11 +478,12 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     }
 
     // The zero-moment point the base aims for: on the stance foot in single support, moving
-    // from foot to foot in double support, from and to the centre of mass at the ends.
-    auto support_point = [&](double t, const Eigen::Vector2d& c_start,
-                             const Eigen::Vector2d& c_end) {
-      if (n == 0)
-        return Eigen::Vector2d(c_start + (t - t_a) / std::max(duration, dt) * (c_end - c_start));
+    // from foot to foot in double support, from and to the middle between the feet at the ends
+    // (where standing keeps it).
+    const Eigen::Vector2d middle_start = 0.5 * (start[0].xy + start[1].xy);
+    const Eigen::Vector2d middle_end = 0.5 * (end[0].xy + end[1].xy);
+    auto support_point = [&](double t) {
+      if (n == 0) return middle_start;  // no step: between the feet, where they stand
       const Footstep& first = result.steps[first_step];
       const Footstep& last = result.steps.back();
       auto stance = [&](const Footstep& step) {
@@ -459,11 +493,11 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
       };
       if (t <= first.lift_s) {
         const double s = (t - t_a) / (first.lift_s - t_a);
-        return Eigen::Vector2d(c_start + s * (stance(first) - c_start));
+        return Eigen::Vector2d(middle_start + s * (stance(first) - middle_start));
       }
       if (t >= last.land_s) {
         const double s = (t - last.land_s) / std::max(t_b - last.land_s, dt);
-        return Eigen::Vector2d(stance(last) + std::min(s, 1.0) * (c_end - stance(last)));
+        return Eigen::Vector2d(stance(last) + std::min(s, 1.0) * (middle_end - stance(last)));
       }
       for (size_t i = first_step; i < result.steps.size(); ++i) {
         const Footstep& step = result.steps[i];
@@ -479,35 +513,50 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
 
     // Base poses from the current floor positions, and the legs by IK.
     std::vector<Eigen::Vector2d> base_xy = path;
+    // Standing on straight legs, a base moved over the floor is out of reach by a millimetre or
+    // two: it is lowered by what the legs miss, and they are solved again.
+    constexpr int kReachPasses = 4;
+    constexpr double kReached_m = 1e-5;
     auto solve_legs = [&]() {
       for (int i = 0; i < n_frames; ++i) {
         const int f = a + i;
         BasePose& base = (*bases)[static_cast<size_t>(f)];
         base.position_m << base_xy[static_cast<size_t>(i)], height[static_cast<size_t>(i)];
-        const Eigen::Isometry3d X_world_root_inv = base.ToIsometry().inverse();
-        Eigen::VectorXd q_frame = q->row(f).transpose();
         // Warm start from the frame before (the walk's first frame from the stance).
-        const Eigen::VectorXd q_warm = f > 0 ? Eigen::VectorXd(q->row(f - 1).transpose()) : q_frame;
-        for (int l = 0; l < 2; ++l) {
-          for (int k : legs[l].q_indices()) q_frame[k] = q_warm[k];
-          const FootPose& foot = feet[l][static_cast<size_t>(i)];
-          Eigen::Isometry3d X_world_sole = Eigen::Isometry3d::Identity();
-          X_world_sole.linear() =
-              Eigen::AngleAxisd(foot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-              R_yaw_sole[l];
-          X_world_sole.translation() << foot.xy, floor_z + lift[l][static_cast<size_t>(i)];
-          const LegIkResult solved = legs[l].Solve(X_world_root_inv * X_world_sole, &q_frame);
-          result.max_sole_error_m = std::max(result.max_sole_error_m, solved.position_error_m);
-          result.max_sole_error_rad =
-              std::max(result.max_sole_error_rad, solved.orientation_error_rad);
+        const Eigen::VectorXd q_input = q->row(f).transpose();
+        const Eigen::VectorXd q_warm = f > 0 ? Eigen::VectorXd(q->row(f - 1).transpose()) : q_input;
+        Eigen::VectorXd q_frame = q_input;
+        LegIkResult worst;
+        for (int pass = 0; pass < (window.standing ? kReachPasses : 1); ++pass) {
+          const Eigen::Isometry3d X_world_root_inv = base.ToIsometry().inverse();
+          q_frame = q_input;
+          worst = LegIkResult{};
+          for (int l = 0; l < 2; ++l) {
+            for (int k : legs[l].q_indices()) q_frame[k] = q_warm[k];
+            const FootPose& foot = feet[l][static_cast<size_t>(i)];
+            Eigen::Isometry3d X_world_sole = Eigen::Isometry3d::Identity();
+            X_world_sole.linear() =
+                Eigen::AngleAxisd(foot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                R_yaw_sole[l];
+            X_world_sole.translation() << foot.xy, floor_z + lift[l][static_cast<size_t>(i)];
+            const LegIkResult solved = legs[l].Solve(X_world_root_inv * X_world_sole, &q_frame);
+            worst.position_error_m = std::max(worst.position_error_m, solved.position_error_m);
+            worst.orientation_error_rad =
+                std::max(worst.orientation_error_rad, solved.orientation_error_rad);
+          }
+          if (worst.position_error_m < kReached_m) break;
+          base.position_m.z() -= worst.position_error_m;
         }
+        result.max_sole_error_m = std::max(result.max_sole_error_m, worst.position_error_m);
+        result.max_sole_error_rad =
+            std::max(result.max_sole_error_rad, worst.orientation_error_rad);
         q->row(f) = q_frame.transpose();
       }
     };
     const double errors_before_m = result.max_sole_error_m;
     const double errors_before_rad = result.max_sole_error_rad;
     solve_legs();
-    if (!params.sway || n == 0 || n_frames < 3) continue;
+    if (!params.sway || n_frames < 3) continue;
 
     // Base floor positions by least squares, twice: the centre-of-mass offsets of the second
     // pass include the legs the first one put in place.
@@ -528,8 +577,6 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
         offset.push_back(CenterOfMass(model, X_world_link).head<2>() -
                          (*bases)[static_cast<size_t>(f)].position_m.head<2>());
       }
-      const Eigen::Vector2d c_start = path.front() + offset.front();
-      const Eigen::Vector2d c_end = path.back() + offset.back();
       // Extended frames e = 0 … M−1 are frames a−2 … b+2; the first three and the last three
       // are held (the base at rest where the neighbours hold it).
       const int M = n_frames + 4;
@@ -571,7 +618,7 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
         }
         // p = (x + o) − K D²(x + o).
         const Eigen::Vector2d target =
-            support_point(t, c_start, c_end) - offset_at(e) +
+            support_point(t) - offset_at(e) +
             K * (offset_at(e + 1) - 2.0 * offset_at(e) + offset_at(e - 1));
         const std::vector<std::pair<int, double>> zmp = {
             {e - 1, -K}, {e, 1.0 + 2.0 * K}, {e + 1, -K}};
@@ -598,6 +645,13 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
       base_xy.front() = path.front();
       base_xy.back() = path.back();
       solve_legs();
+    }
+    if (window.standing) {
+      for (int i = 0; i < n_frames; ++i) {
+        const auto k = static_cast<size_t>(i);
+        result.max_standing_shift_m =
+            std::max(result.max_standing_shift_m, (base_xy[k] - path[k]).norm());
+      }
     }
   }
   return result;

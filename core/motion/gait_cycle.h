@@ -63,6 +63,9 @@ struct GaitParameters {
   /// Lateral sway: the pelvis moves over the support foot so that the zero-moment point of the
   /// cart-table model stays on it (false: the pelvis follows the path exactly).
   bool sway = true;
+  /// With sway: standing frames balance too (the base keeps the zero-moment point of the upper
+  /// body's motion between the feet, which stay put).
+  bool balance_standing = true;
   /// Left leg first.
   std::vector<GaitLeg> legs = {{"left_foot", "left_knee_pitch_joint"},
                                {"right_foot", "right_knee_pitch_joint"}};
@@ -102,6 +105,8 @@ struct GaitCycleResult {
   /// Footholds moved out from or turned back toward the stance foot (min_step_width_m,
   /// max_turn_per_step_rad).
   int footholds_moved = 0;
+  /// Farthest standing balance moved the base over the floor from where it stood (m).
+  double max_standing_shift_m = 0.0;
   /// Longest step taken along the path (m).
   double longest_step_m = 0.0;
   /// Remarks (walks too short to step, steps longer than step_length_m).

@@ -351,7 +351,8 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   // It runs after the upper body, whose joints do not depend on where the base stands.
   bool moving = false;
   for (const GaitSegment& segment : result.segments) moving |= segment.mode != GaitMode::kStanding;
-  if (!moving) {
+  const bool balance_standing = config.gait.sway && config.gait.balance_standing;
+  if (!moving && !balance_standing) {
     result.notes.push_back("legs hold the standing stance");
   } else {
     // The robot walks the pelvis path at its own pace: behind the human where the path is
@@ -399,13 +400,22 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
         if (source >= 0)
           result.segments[static_cast<size_t>(source)].steps += gait.steps_per_segment[s];
       }
-      std::snprintf(text, sizeof(text),
-                    "gait cycle in walking and turning segments: %zu steps (%d foothold(s) kept "
-                    "from crossing the stance foot), longest %.2f m, worst sole error %.1f mm / "
-                    "%.2f rad",
-                    gait.steps.size(), gait.footholds_moved, gait.longest_step_m,
-                    1000.0 * gait.max_sole_error_m, gait.max_sole_error_rad);
-      result.notes.push_back(text);
+      if (moving) {
+        std::snprintf(text, sizeof(text),
+                      "gait cycle in walking and turning segments: %zu steps (%d foothold(s) "
+                      "kept from crossing the stance foot), longest %.2f m, worst sole error "
+                      "%.1f mm / %.2f rad",
+                      gait.steps.size(), gait.footholds_moved, gait.longest_step_m,
+                      1000.0 * gait.max_sole_error_m, gait.max_sole_error_rad);
+        result.notes.push_back(text);
+      }
+      if (balance_standing) {
+        std::snprintf(text, sizeof(text),
+                      "standing balance: the base moved up to %.0f mm over the still feet to keep "
+                      "the zero-moment point of the upper body's motion between them",
+                      1000.0 * gait.max_standing_shift_m);
+        result.notes.push_back(text);
+      }
       result.notes.insert(result.notes.end(), gait.notes.begin(), gait.notes.end());
       // Footholds out of reach (a path faster than the gait) can snap a leg: the same speed
       // pass as the upper body's keeps it within the limits (the foot slips there).

@@ -196,9 +196,80 @@ TEST(GaitCycleTest, LegsStayInsideTheirPositionAndSpeedLimits) {
   }
   EXPECT_LT(worst_ratio, 0.95);  // what Retarget's own speed pass allows
   EXPECT_TRUE(knees_bent);
-  // Standing frames keep the stance exactly.
-  EXPECT_TRUE(walk.q.row(0).isApprox(model.default_positions().transpose()));
-  EXPECT_TRUE(walk.q.row(walk.q.rows() - 1).isApprox(model.default_positions().transpose()));
+  // The first and last frames stand at rest in the stance (the legs solved to it); without
+  // standing balance, standing frames keep it exactly.
+  const double tolerance = 1e-3;
+  EXPECT_LT((walk.q.row(0) - model.default_positions().transpose()).cwiseAbs().maxCoeff(),
+            tolerance);
+  EXPECT_LT(
+      (walk.q.row(walk.q.rows() - 1) - model.default_positions().transpose()).cwiseAbs().maxCoeff(),
+      tolerance);
+  Walk still = StraightWalk();
+  GaitParameters params;
+  params.balance_standing = false;
+  ApplyGaitCycle(Humanoid(), params, still.segments, kFps, &still.bases, &still.q);
+  EXPECT_TRUE(still.q.row(0).isApprox(model.default_positions().transpose()));
+  EXPECT_TRUE(still.q.row(still.q.rows() - 1).isApprox(model.default_positions().transpose()));
+}
+
+TEST(GaitCycleTest, StandingBalancesTheUpperBodysMotionWithTheBaseOverStillFeet) {
+  // Standing only, the arms thrown forward and back at 1 Hz: with standing balance the base
+  // moves against them so that the cart-table zero-moment point stays nearer the middle of the
+  // feet, and the soles do not move.
+  const RobotModel& model = Humanoid();
+  Walk walk =
+      MakeWalk(3.0, 0.0, GaitMode::kStanding, [](double) { return Eigen::Vector3d::Zero(); });
+  const int frames = static_cast<int>(walk.bases.size());
+  walk.segments = {{GaitMode::kStanding, 0, frames - 1, 0.0, 0.0, 0}};
+  for (int f = 0; f < frames; ++f) {
+    const double swing = 1.2 * std::sin(2.0 * M_PI * f / kFps);
+    walk.q(f, model.FindPosition("left_shoulder_pitch_joint")) = swing;
+    walk.q(f, model.FindPosition("right_shoulder_pitch_joint")) = swing;
+  }
+  auto zmp_spread = [&](const Walk& w) {
+    // Largest distance of the zero-moment point from the feet's middle (the origin) (m).
+    std::vector<Eigen::Vector3d> com;
+    for (int f = 0; f < frames; ++f) {
+      com.push_back(
+          CenterOfMass(model, ForwardKinematics(model, w.bases[static_cast<size_t>(f)].ToIsometry(),
+                                                w.q.row(f).transpose())));
+    }
+    double worst = 0.0;
+    for (int f = 1; f + 1 < frames; ++f) {
+      const Eigen::Vector3d& c = com[static_cast<size_t>(f)];
+      const Eigen::Vector3d acc =
+          (com[static_cast<size_t>(f + 1)] - 2.0 * c + com[static_cast<size_t>(f - 1)]) * kFps *
+          kFps;
+      const Eigen::Vector2d p = c.head<2>() - c.z() / 9.81 * acc.head<2>();
+      worst = std::max(worst, p.norm());
+    }
+    return worst;
+  };
+  Walk unbalanced = walk;
+  const double before = zmp_spread(unbalanced);
+  const GaitCycleResult result =
+      ApplyGaitCycle(model, GaitParameters{}, walk.segments, kFps, &walk.bases, &walk.q);
+  EXPECT_TRUE(result.steps.empty());
+  const double after = zmp_spread(walk);
+  double base_moved = 0.0;
+  for (const BasePose& base : walk.bases)
+    base_moved = std::max(base_moved, base.position_m.head<2>().norm());
+  std::printf(
+      "standing with swinging arms: zero-moment point up to %.1f mm from the feet's middle, "
+      "%.1f mm balanced (the base moved up to %.1f mm, sole error %.3f mm)\n",
+      1000.0 * before, 1000.0 * after, 1000.0 * base_moved, 1000.0 * result.max_sole_error_m);
+  EXPECT_LT(after, 0.7 * before);
+  const auto left = Soles(walk, "left_foot");
+  const auto start = Soles(unbalanced, "left_foot");
+  for (size_t f = 0; f < left.size(); ++f) {
+    EXPECT_LT((left[f].translation() - start[f].translation()).norm(), 1e-3) << "frame " << f;
+  }
+  // Without it the legs and base are left alone.
+  Walk off = unbalanced;
+  GaitParameters params;
+  params.balance_standing = false;
+  ApplyGaitCycle(model, params, off.segments, kFps, &off.bases, &off.q);
+  EXPECT_TRUE(off.q.isApprox(unbalanced.q));
 }
 
 TEST(GaitCycleTest, IsDeterministic) {
