@@ -46,12 +46,20 @@ int RunRetarget(const RetargetArgs& args) {
   std::printf("%s: %d frames at %.1f fps, joint map '%s' -> %s (%d frames)\n", args.input.c_str(),
               motion.num_frames(), motion.fps, map.name.c_str(), args.output.c_str(),
               result.trajectory.num_frames());
-  std::printf("\n%-10s %8s %8s %10s %14s %6s\n", "gait", "from s", "to s", "speed m/s",
-              "yaw rate rad/s", "steps");
-  for (const core::GaitSegment& s : result.segments) {
-    std::printf("%-10s %8.2f %8.2f %10.2f %14.2f %6d\n",
+  std::printf("\n%-10s %8s %8s %10s %14s %6s %15s\n", "gait", "from s", "to s", "speed m/s",
+              "yaw rate rad/s", "steps", "robot from-to s");
+  for (size_t k = 0; k < result.segments.size(); ++k) {
+    const core::GaitSegment& s = result.segments[k];
+    const std::optional<std::pair<int, int>> robot = RobotFramesOf(result, k);
+    char robot_text[40] = "not reached";
+    if (robot) {
+      std::snprintf(robot_text, sizeof(robot_text), "%.2f-%.2f", robot->first / motion.fps,
+                    robot->second / motion.fps);
+    }
+    std::printf("%-10s %8.2f %8.2f %10.2f %14.2f %6d %15s\n",
                 std::string(core::GaitModeName(s.mode)).c_str(), s.first_frame / motion.fps,
-                s.last_frame / motion.fps, s.mean_speed_m_s, s.mean_yaw_rate_rad_s, s.steps);
+                s.last_frame / motion.fps, s.mean_speed_m_s, s.mean_yaw_rate_rad_s, s.steps,
+                robot_text);
   }
   PrintRetargetFigures(result);
   for (const std::string& note : result.notes) std::printf("note: %s\n", note.c_str());

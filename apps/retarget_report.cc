@@ -12,6 +12,23 @@ double FinalF(const std::vector<double>& per_stage) {
 
 }  // namespace
 
+std::optional<std::pair<int, int>> RobotFramesOf(const core::RetargetResult& result,
+                                                 size_t segment) {
+  const core::PathRetiming& timing = result.retiming;
+  if (timing.segments.empty()) {
+    // Not re-timed (or a standing motion without the gait): the input's own frames.
+    return std::make_pair(result.segments[segment].first_frame,
+                          result.segments[segment].last_frame);
+  }
+  std::optional<std::pair<int, int>> frames;
+  for (size_t k = 0; k < timing.segments.size(); ++k) {
+    if (timing.source_segment[k] != static_cast<int>(segment)) continue;
+    if (!frames) frames = std::make_pair(timing.segments[k].first_frame, 0);
+    frames->second = timing.segments[k].last_frame;
+  }
+  return frames;
+}
+
 void PrintRetargetFigures(const core::RetargetResult& result) {
   std::printf("\nkey-point error: mean %.2f cm, max %.2f cm", 100 * result.mean_error_m,
               100 * result.max_error_m);
@@ -49,10 +66,14 @@ void PrintRetargetFigures(const core::RetargetResult& result) {
 
 nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
   nlohmann::json segments = nlohmann::json::array();
-  for (const core::GaitSegment& s : result.segments) {
+  for (size_t k = 0; k < result.segments.size(); ++k) {
+    const core::GaitSegment& s = result.segments[k];
+    const std::optional<std::pair<int, int>> robot = RobotFramesOf(result, k);
     segments.push_back({{"mode", core::GaitModeName(s.mode)},
                         {"first_frame", s.first_frame},
                         {"last_frame", s.last_frame},
+                        {"robot_first_frame", robot ? nlohmann::json(robot->first) : nullptr},
+                        {"robot_last_frame", robot ? nlohmann::json(robot->second) : nullptr},
                         {"mean_speed_m_s", s.mean_speed_m_s},
                         {"mean_yaw_rate_rad_s", s.mean_yaw_rate_rad_s},
                         {"steps", s.steps}});
