@@ -25,6 +25,7 @@
 #include "apps/robot_options.h"
 #include "apps/run_backends.h"
 #include "core/backend/governor.h"
+#include "core/backend/played_recording.h"
 #include "core/backend/player.h"
 #include "core/behaviour/clip.h"
 #include "core/behaviour/face_track.h"
@@ -350,19 +351,12 @@ int RunScenario(const RunArgs& args) {
           "cannot start the sim backend: " + std::string(core::BackendStatusName(start)) + ": " +
           governor.last_error());
     }
-    // The state read in cycle k+1 is where the simulation got to with cycle k's command.
-    std::vector<double> times;
-    std::vector<Eigen::VectorXd> positions;
-    std::optional<double> previous_motion_time;
+    core::PlayedRecording recording;
     ProgressBar bar("play", "ms", progress_on);
     const auto progress_every = static_cast<int64_t>(kRateHz / 10.0);
     hardware::ControlLoopHooks hooks;
     hooks.on_cycle = [&](const core::Player& p, const core::Governor& g) {
-      if (previous_motion_time && (times.empty() || *previous_motion_time > times.back())) {
-        times.push_back(*previous_motion_time);
-        positions.push_back(g.last_state().position);
-      }
-      if (p.phase() != core::PlayerPhase::kRampIn) previous_motion_time = p.motion_time_s();
+      recording.OnCycle(p, g);
       if (p.timing().cycles % progress_every == 0) {
         bar.Update(std::llround(p.motion_time_s() * 1e3), std::llround(p.duration_s() * 1e3));
       }
@@ -375,29 +369,9 @@ int RunScenario(const RunArgs& args) {
     const core::GovernorStats stats = governor.stats();
     const core::StopCause cause = governor.stop_cause();
     (void)governor.Finish();
-    // The last command's result is read by no further cycle: hold the last state read.
-    if (player.phase() == core::PlayerPhase::kDone && !times.empty() &&
-        times.back() < player.duration_s()) {
-      times.push_back(player.duration_s());
-      positions.push_back(positions.back());
-    }
-    if (times.size() < 2) throw std::runtime_error("the sim backend played no motion");
-    // Resampled at the body track's own times.
-    core::JointTrajectory out;
-    out.times_s = timeline.body.times_s;
-    out.joint_names = joints;
-    out.positions.resize(static_cast<Eigen::Index>(out.times_s.size()),
-                         static_cast<Eigen::Index>(joints.size()));
-    out.source = "played";
-    size_t k = 0;
-    for (size_t f = 0; f < out.times_s.size(); ++f) {
-      const double t = out.times_s[f] - out.times_s.front();
-      while (k + 2 < times.size() && times[k + 1] <= t) ++k;
-      const double span = times[k + 1] - times[k];
-      const double a = std::clamp(span > 0 ? (t - times[k]) / span : 0.0, 0.0, 1.0);
-      out.positions.row(static_cast<Eigen::Index>(f)) =
-          ((1.0 - a) * positions[k] + a * positions[k + 1]).transpose();
-    }
+    recording.Finish(player);
+    // What the sim did, at the body track's own times.
+    core::JointTrajectory out = recording.ResampledAt(timeline.body.times_s, joints);
     double max_error = 0.0;
     for (Eigen::Index f = 0; f < out.positions.rows(); ++f) {
       max_error =

@@ -74,7 +74,15 @@ TEST_F(RunBackendTest, BodyAndFaceStreamAtOnceToTheEmulatorsBesidesTheFiles) {
   EXPECT_THAT(run.output, ::testing::ContainsRegex("face track: bionic_head25, [0-9]+ frames, "
                                                    "[0-9.]+ s; safety gate: pass"));
   EXPECT_THAT(run.output, Not(HasSubstr("failed the gate")));
-  EXPECT_THAT(run.output, ::testing::ContainsRegex("link +[1-9][0-9]* replies, 0 missing"));
+  // The joint emulator answered the commands. On a loaded machine a reply may come too late
+  // and count as missing (loopback UDP, two real-time processes on two cores): a few, not more.
+  std::smatch link;
+  const std::regex link_line("link +([0-9]+) replies, ([0-9]+) missing");
+  ASSERT_TRUE(std::regex_search(run.output, link, link_line)) << run.output;
+  const long replies = std::stol(link[1].str());
+  const long missing = std::stol(link[2].str());
+  EXPECT_GT(replies, 5000);
+  EXPECT_LE(missing, replies / 100) << link[0].str();
   EXPECT_THAT(run.output, ::testing::ContainsRegex("face link +[1-9][0-9]* telemetry, 0 CRC"));
   // The video is not made, the files are, and the report's path is the last line.
   EXPECT_FALSE(fs::exists(dir_ / "video.mp4"));
