@@ -20,6 +20,11 @@ void PrintRetargetFigures(const core::RetargetResult& result) {
                 100 * result.ik_max_error_m);
   }
   std::printf("\n");
+  for (const core::OrientationError& error : result.orientation_errors) {
+    std::printf("orientation error %s (%s, weight %.2f): mean %.1f deg, max %.1f deg\n",
+                error.link.c_str(), error.key_point.c_str(), error.weight, error.mean_deg,
+                error.max_deg);
+  }
   if (!result.ga.enabled) {
     std::printf("genetic search: off\n");
   } else {
@@ -63,8 +68,17 @@ nlohmann::json RetargetFiguresJson(const core::RetargetResult& result) {
                       {"mean_f_before", result.ga.mean_f_before[s]},
                       {"mean_f_after", result.ga.mean_f_after[s]}});
   }
+  nlohmann::json orientation_errors = nlohmann::json::array();
+  for (const core::OrientationError& error : result.orientation_errors) {
+    orientation_errors.push_back({{"link", error.link},
+                                  {"key_point", error.key_point},
+                                  {"weight", error.weight},
+                                  {"mean_deg", error.mean_deg},
+                                  {"max_deg", error.max_deg}});
+  }
   return {
       {"segments", std::move(segments)},
+      {"orientation_errors", std::move(orientation_errors)},
       {"output_frames", result.trajectory.num_frames()},
       {"mean_error_m", result.mean_error_m},
       {"max_error_m", result.max_error_m},

@@ -211,19 +211,53 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
   std::vector<std::vector<MarkerTarget>> frame_targets(static_cast<size_t>(frames));
   const double dt = 1.0 / motion.fps;
   std::vector<OrientationTarget> orientations;
-  // The skeleton joint whose rotation drives each orientation key.
+  // Every orientation key's target per frame (weight-0 keys too, for the report).
+  std::vector<std::vector<OrientationTarget>> frame_orientations(static_cast<size_t>(frames));
+  // The skeleton joint whose rotation drives each orientation key, and the link's orientation
+  // with the skeleton at its rest pose.
   std::vector<int> orientation_joint;
+  std::vector<Eigen::Matrix3d> R_link_rest;
   if (motion.orientations) {
+    std::string links;
     for (const OrientationKey& key : config.orientation_keys) {
       orientation_joint.push_back(
           MappedJoint(motion, map, config.key_points[static_cast<size_t>(key.key_point)].name));
+      R_link_rest.push_back(RestPoseLinkOrientation(key, config, map));
+      if (key.weight > 0.0) links += (links.empty() ? "" : ", ") + model.link(key.link).name;
     }
-    if (!config.orientation_keys.empty()) {
-      std::string links;
-      for (const OrientationKey& key : config.orientation_keys) {
-        links += (links.empty() ? "" : ", ") + model.link(key.link).name;
-      }
+    if (!links.empty()) {
       result.notes.push_back("orientation targets from the input's joint rotations: " + links);
+    }
+  }
+  // An orientation key on the link of a keep-out segment's end (the hand on the wrist) turns
+  // that segment's extension: at q = 0 the hand continues the forearm, so the extension's
+  // direction in the link frame is the segment's direction there.
+  std::vector<int> keep_out_key(config.orientation_keys.size(), -1);
+  std::vector<Eigen::Vector3d> d_link_extension(config.orientation_keys.size(),
+                                                Eigen::Vector3d::Zero());
+  // Per keep-out segment on each frame: the hand's direction, or zero (along the segment).
+  std::vector<Eigen::Vector3d> hand_directions(config.keep_out_segments.size(),
+                                               Eigen::Vector3d::Zero());
+  {
+    const std::vector<Eigen::Isometry3d> X_zero = ForwardKinematics(
+        model, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.num_positions()));
+    for (size_t o = 0; o < config.orientation_keys.size(); ++o) {
+      const OrientationKey& key = config.orientation_keys[o];
+      for (size_t s = 0; s < config.keep_out_segments.size(); ++s) {
+        const auto [a, b] = config.keep_out_segments[s];
+        const int marker_a = config.key_points[static_cast<size_t>(a)].robot_marker;
+        const int marker_b = config.key_points[static_cast<size_t>(b)].robot_marker;
+        if (b != key.key_point || model.markers()[static_cast<size_t>(marker_b)].link != key.link) {
+          continue;
+        }
+        const Eigen::Vector3d d_world =
+            MarkerPosition(model, X_zero, marker_b) - MarkerPosition(model, X_zero, marker_a);
+        if (d_world.norm() < 1e-9) continue;
+        // In the link frame, so that a target orientation R of the link turns it to R · d_link.
+        keep_out_key[o] = static_cast<int>(s);
+        d_link_extension[o] =
+            X_zero[static_cast<size_t>(key.link)].linear().transpose() * d_world.normalized();
+      }
     }
   }
   const Eigen::VectorXd max_step =
@@ -257,20 +291,11 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
             .colwise() +
         p_human_root;
     Eigen::Matrix3Xd adapted = AdaptShape(turned, config, lengths, X_world_root * p_root_marker);
-    if (!config.keep_out_boxes.empty()) {
-      // The boxes where the previous frame left the body.
-      ForwardKinematics(model, X_world_root, q, &X_world_link);
-      KeepOutOfBoxes(config, X_world_link, &adapted);
-    }
-    std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
-    for (size_t k = 0; k < config.key_points.size(); ++k) {
-      if (config.key_points[k].weight <= 0.0) continue;
-      targets.push_back({config.key_points[k].robot_marker,
-                         adapted.col(static_cast<Eigen::Index>(k)), config.key_points[k].weight});
-    }
-    // Head (and other configured) orientations from the input's joint rotations: the reader
-    // gives M · R_bvh; M · R_bvh · Mᵀ is the rotation from the rest pose in the robot frame.
+    // Head and hand orientations from the input's joint rotations: the reader gives M · R_bvh;
+    // M · R_bvh · Mᵀ is the rotation from the rest pose in the robot frame. Keys of weight 0
+    // are only measured.
     orientations.clear();
+    std::fill(hand_directions.begin(), hand_directions.end(), Eigen::Vector3d::Zero());
     if (motion.orientations) {
       const std::vector<Eigen::Quaterniond>& R_joint =
           (*motion.orientations)[static_cast<size_t>(f)];
@@ -279,9 +304,27 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       for (size_t o = 0; o < config.orientation_keys.size(); ++o) {
         const OrientationKey& key = config.orientation_keys[o];
         const Eigen::Matrix3d R = turn * R_joint[static_cast<size_t>(orientation_joint[o])] *
-                                  YUpToRobotFrame().transpose() * key.R_rest_offset;
-        orientations.push_back({key.link, Eigen::Quaterniond(R), key.weight});
+                                  YUpToRobotFrame().transpose() * R_link_rest[o];
+        const OrientationTarget target{key.link, Eigen::Quaterniond(R), key.weight};
+        frame_orientations[static_cast<size_t>(f)].push_back(target);
+        if (key.weight > 0.0) orientations.push_back(target);
+        if (key.weight > 0.0 && keep_out_key[o] >= 0) {
+          hand_directions[static_cast<size_t>(keep_out_key[o])] = R * d_link_extension[o];
+        }
       }
+    }
+    if (!config.keep_out_boxes.empty()) {
+      // The boxes where the previous frame left the body; a hand whose orientation is a target
+      // is kept out along the direction that target gives it (bent at the wrist, it does not
+      // continue the forearm).
+      ForwardKinematics(model, X_world_root, q, &X_world_link);
+      KeepOutOfBoxes(config, X_world_link, &adapted, &hand_directions);
+    }
+    std::vector<MarkerTarget>& targets = frame_targets[static_cast<size_t>(f)];
+    for (size_t k = 0; k < config.key_points.size(); ++k) {
+      if (config.key_points[k].weight <= 0.0) continue;
+      targets.push_back({config.key_points[k].robot_marker,
+                         adapted.col(static_cast<Eigen::Index>(k)), config.key_points[k].weight});
     }
     // Warm-started from the previous frame, and after the first frame no joint moves faster
     // than ik_speed_fraction of its limit. When that lands far off (a local minimum the arm
@@ -435,6 +478,30 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
     count_error += static_cast<int>(targets.size());
   }
   result.mean_error_m = count_error > 0 ? sum_error / count_error : 0.0;
+  // Orientation errors of the output as written, on the same bases.
+  if (motion.orientations) {
+    for (const OrientationKey& key : config.orientation_keys) {
+      result.orientation_errors.push_back(
+          {model.link(key.link).name, config.key_points[static_cast<size_t>(key.key_point)].name,
+           key.weight, 0.0, 0.0});
+    }
+    for (int f = 0; f < frames; ++f) {
+      ForwardKinematics(model, upper_body_bases[static_cast<size_t>(f)].ToIsometry(),
+                        out.positions.row(f).transpose(), &X_world_link);
+      const std::vector<OrientationTarget>& targets = frame_orientations[static_cast<size_t>(f)];
+      for (size_t o = 0; o < targets.size(); ++o) {
+        const Eigen::Matrix3d R_link = X_world_link[static_cast<size_t>(targets[o].link)].linear();
+        const double angle_deg =
+            Eigen::AngleAxisd(R_link *
+                              targets[o].R_world.normalized().toRotationMatrix().transpose())
+                .angle() *
+            180.0 / M_PI;
+        OrientationError& error = result.orientation_errors[o];
+        error.mean_deg += angle_deg / frames;
+        error.max_deg = std::max(error.max_deg, angle_deg);
+      }
+    }
+  }
 
   out.base_poses = std::move(bases);
   if (options.fps > 0.0 && std::abs(options.fps - motion.fps) > 1e-9) {

@@ -71,6 +71,19 @@ struct GaSummary {
   long long evaluations = 0;
 };
 
+/// How far one orientation key's link is from its target over a motion with rotations.
+struct OrientationError {
+  /// The robot link and the key point whose skeleton joint gives the target.
+  std::string link;
+  std::string key_point;
+  /// The key's IK weight (0: measured only, not followed).
+  double weight = 0.0;
+  /// Angle of R_link · R_targetᵀ of the output (after IK, genetic search, the speed pass and
+  /// smoothing), mean and largest over the input frames (degrees).
+  double mean_deg = 0.0;
+  double max_deg = 0.0;
+};
+
 /// The retargeted motion and what it took.
 struct RetargetResult {
   /// All joints of the robot (fingers and legs at their default), with a base trajectory.
@@ -85,6 +98,9 @@ struct RetargetResult {
   double ik_mean_error_m = 0.0;
   double ik_max_error_m = 0.0;
   GaSummary ga;
+  /// One entry per orientation key (RetargetConfig::orientation_keys, in order) when the input
+  /// has rotations; empty otherwise (HumanML3D positions).
+  std::vector<OrientationError> orientation_errors;
   /// What the final joint-speed pass changed (nothing when every step was within limits).
   SpeedLimitReport speed_limit;
   /// What the final speed-and-acceleration pass changed (options.acceleration_limits).
@@ -106,6 +122,11 @@ struct RetargetResult {
 /// cycle of config.gait (core/motion/gait_cycle.h: footsteps along the pelvis path, leg IK,
 /// crouch and lateral sway of the base), with the steps counted per segment
 /// (GaitSegment::steps). A robot whose legs the gait cannot resolve keeps the stance (noted).
+/// Where the input has joint rotations (BVH), each orientation key of config with weight > 0
+/// is an IK and GA target for its link (head, palms: R_joint(t) · RestPoseLinkOrientation), and
+/// a palm's target also points the keep-out check past the wrist; every key's error is
+/// reported (RetargetResult::orientation_errors). Positions-only input (HumanML3D) is not
+/// affected by the orientation keys.
 /// Throws std::runtime_error when the map lacks a joint.
 RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
                         const RetargetConfig& config, const JointMap& map,

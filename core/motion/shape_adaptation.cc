@@ -212,14 +212,42 @@ void LoadKeepOut(const std::string& file, const YAML::Node& node, const RobotMod
   }
 }
 
+// Fixed-axis roll-pitch-yaw (rad): R_z(yaw) R_y(pitch) R_x(roll), as URDF's rpy.
+Eigen::Matrix3d RollPitchYaw(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d Rpy(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsSequence() || node.size() != 3) {
+    FailAt(file, node, "key '" + key + "': expected [roll, pitch, yaw] in radians");
+  }
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    const YAML::Node value = node[static_cast<size_t>(i)];
+    if (!value.IsScalar() || !YAML::convert<double>::decode(value, v[i]) || !std::isfinite(v[i]) ||
+        std::abs(v[i]) > 2.0 * M_PI) {
+      FailAt(file, value,
+             "key '" + key + "': expected an angle in radians within [-2 pi, 2 pi], found '" +
+                 (value.IsScalar() ? value.Scalar() : "?") + "'");
+    }
+  }
+  return v;
+}
+
 void LoadOrientationKeys(const std::string& file, const YAML::Node& node, const RobotModel& model,
                          RetargetConfig* config) {
   if (!node.IsSequence()) {
     FailAt(file, node, "key 'orientations': expected a list of {key_point, link, weight}");
   }
+  // The neutral pose of a robot that gives no neutral_rpy: q = 0.
+  const std::vector<Eigen::Isometry3d> X_world_link_zero = ForwardKinematics(
+      model, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.num_positions()));
   for (const YAML::Node& entry : node) {
     if (!entry.IsMap()) FailAt(file, entry, "orientations: expected {key_point, link, weight}");
-    RequireKeys(file, entry, {"key_point", "link", "weight", "rest_offset_rpy"}, "orientation");
+    RequireKeys(file, entry, {"key_point", "link", "weight", "neutral_rpy"}, "orientation");
     OrientationKey key;
     const std::string point = Scalar(file, entry, "key_point");
     key.key_point = config->Find(point);
@@ -230,13 +258,10 @@ void LoadOrientationKeys(const std::string& file, const YAML::Node& node, const 
       FailAt(file, entry, "orientations: robot '" + model.name() + "' has no link '" + link + "'");
     }
     if (entry["weight"]) key.weight = Number(file, entry["weight"], "weight", 0.0, false);
-    if (entry["rest_offset_rpy"]) {
-      const Eigen::Vector3d rpy = Vector3(file, entry["rest_offset_rpy"], "rest_offset_rpy", -10.0);
-      key.R_rest_offset = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                              .toRotationMatrix();
-    }
+    key.R_world_link_neutral =
+        entry["neutral_rpy"]
+            ? RollPitchYaw(Rpy(file, entry["neutral_rpy"], "neutral_rpy"))
+            : Eigen::Matrix3d(X_world_link_zero[static_cast<size_t>(key.link)].linear());
     config->orientation_keys.push_back(key);
   }
 }
@@ -349,6 +374,9 @@ JointMap BuiltInJointMap(const std::string& name) {
                   {"left_hip", "left_hip"},
                   {"right_hip", "right_hip"}};
   } else if (name == "cmu") {
+    // No rest_poses: at zero channels the CMU skeleton stands in the neutral pose (arms hanging,
+    // fingers down, thumbs forward; see retarget.yaml), and LeftWrist / RightWrist carry the
+    // hand's rotation (CMU's lhand / rhand channels stay zero).
     map.joints = {{"pelvis", "Hips"},
                   {"torso", "Chest2"},
                   {"neck", "Neck"},
@@ -385,7 +413,7 @@ JointMap DetectJointMap(const HumanSkeleton& skeleton) {
 JointMap LoadJointMap(const std::string& path) {
   const YAML::Node root = LoadYaml(path, "joint map");
   if (!root.IsMap()) throw std::runtime_error(path + ": expected {name, joints: {...}}");
-  RequireKeys(path, root, {"name", "joints"}, "top level");
+  RequireKeys(path, root, {"name", "joints", "rest_pose_rpy"}, "top level");
   JointMap map;
   map.name = root["name"] ? root["name"].Scalar() : path;
   const YAML::Node joints = root["joints"];
@@ -396,7 +424,31 @@ JointMap LoadJointMap(const std::string& path) {
     if (!kv.second.IsScalar()) FailAt(path, kv.second, "joints: expected a joint name");
     map.joints[kv.first.Scalar()] = kv.second.Scalar();
   }
+  if (const YAML::Node rest = root["rest_pose_rpy"]) {
+    if (!rest.IsMap()) {
+      FailAt(path, rest, "key 'rest_pose_rpy': expected a map key_point: [roll, pitch, yaw]");
+    }
+    for (const auto& kv : rest) {
+      const std::string point = kv.first.Scalar();
+      if (map.joints.count(point) == 0) {
+        FailAt(path, kv.first,
+               "rest_pose_rpy: '" + point + "' is not a key point that 'joints' maps");
+      }
+      map.rest_poses[point] = RollPitchYaw(Rpy(path, kv.second, "rest_pose_rpy." + point));
+    }
+  }
   return map;
+}
+
+Eigen::Matrix3d JointMap::RestPose(const std::string& key_point) const {
+  auto it = rest_poses.find(key_point);
+  return it == rest_poses.end() ? Eigen::Matrix3d::Identity() : it->second;
+}
+
+Eigen::Matrix3d RestPoseLinkOrientation(const OrientationKey& key, const RetargetConfig& config,
+                                        const JointMap& map) {
+  return map.RestPose(config.key_points[static_cast<size_t>(key.key_point)].name) *
+         key.R_world_link_neutral;
 }
 
 std::vector<Eigen::Matrix3Xd> HumanKeyPoints(const HumanMotion& motion, const JointMap& map,
@@ -448,7 +500,8 @@ std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetC
 
 void KeepOutOfBoxes(const RetargetConfig& config,
                     const std::vector<Eigen::Isometry3d>& X_world_link,
-                    Eigen::Matrix3Xd* key_points) {
+                    Eigen::Matrix3Xd* key_points,
+                    const std::vector<Eigen::Vector3d>* extension_directions) {
   for (const KeepOutBox& box : config.keep_out_boxes) {
     const Eigen::Isometry3d& X = X_world_link[static_cast<size_t>(box.link)];
     const Eigen::Vector3d center = X * box.center_link;
@@ -479,6 +532,16 @@ void KeepOutOfBoxes(const RetargetConfig& config,
       const double extension = s < config.keep_out_extensions_m.size() && length > 1e-9
                                    ? config.keep_out_extensions_m[s] / length
                                    : 0.0;
+      const bool directed = extension_directions != nullptr && s < extension_directions->size() &&
+                            (*extension_directions)[s].squaredNorm() > 0.0;
+      if (directed) {
+        for (const double t : {0.25, 0.5, 0.75, 1.0}) p_b += push(p_a + t * (p_b - p_a)) / t;
+        // Past the end along a fixed direction: moving the end moves the point as much.
+        for (const double past : {0.25, 0.5, 0.75, 1.0}) {
+          p_b += push(p_b + past * extension * length * (*extension_directions)[s]);
+        }
+        continue;
+      }
       for (const double t : {0.25, 0.5, 0.75, 1.0, 1.0 + 0.5 * extension, 1.0 + extension}) {
         const Eigen::Vector3d along = push(p_a + t * (p_b - p_a));
         p_b += along / t;

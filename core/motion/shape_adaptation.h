@@ -38,18 +38,24 @@ struct KeepOutBox {
 
 /// A robot link whose orientation follows a key point's joint rotation, where the input motion
 /// has rotations (BVH) (`orientations:` in retarget.yaml).
+///
+/// The target is R_link(t) = R_joint(t) · R_rest_pose · R_world_link_neutral: the link as it is
+/// in the robot's neutral pose, turned into the skeleton's rest pose (JointMap::rest_poses, a
+/// property of the skeleton) and then by the joint's rotation from that rest pose.
 struct OrientationKey {
   /// Index into RetargetConfig::key_points: its skeleton joint (through the joint map) gives
   /// the rotation.
   int key_point = -1;
   /// Index into RobotModel::links().
   int link = -1;
-  /// IK residual weight per radian.
+  /// IK residual weight per radian. 0: the error is measured and reported
+  /// (RetargetResult::orientation_errors) but neither the IK nor the genetic search follows it.
   double weight = 0.3;
-  /// R_link = R_joint_rest_to_now · R_rest_offset: the link's orientation when the skeleton is
-  /// at its rest pose (all joint rotations zero), in the robot world frame with the robot at
-  /// q = 0 facing +x. Identity for the head (both upright, facing forward).
-  Eigen::Matrix3d R_rest_offset = Eigen::Matrix3d::Identity();
+  /// The link's orientation in the robot world frame when the robot stands in the neutral pose
+  /// (upright facing +x, arms hanging at the sides, palms toward the thighs, thumbs forward,
+  /// head facing forward): `neutral_rpy` when given, else the link's FK orientation at q = 0
+  /// (humanoid58's q = 0 is that pose; identity for its head and palm links).
+  Eigen::Matrix3d R_world_link_neutral = Eigen::Matrix3d::Identity();
 };
 
 /// The retargeting description of a robot (`retarget.yaml` beside its URDF).
@@ -94,7 +100,22 @@ struct JointMap {
   std::string name;
   /// key point (or hip) name → skeleton joint name.
   std::map<std::string, std::string> joints;
+  /// key point name → the rotation (robot world frame) that takes that body part from the
+  /// neutral pose (see OrientationKey) to the skeleton's rest pose (all joint rotations zero):
+  /// identity for a part the map does not list. A T-pose skeleton's left hand, arm out along +y
+  /// and palm down, is R_x(+90°) from hanging at the side; the CMU skeleton's rest pose is the
+  /// neutral pose (arms hanging, fingers down, thumbs forward), so its map lists none.
+  std::map<std::string, Eigen::Matrix3d> rest_poses;
+
+  /// rest_poses[key_point], or the identity when absent.
+  Eigen::Matrix3d RestPose(const std::string& key_point) const;
 };
+
+/// The world orientation the link of `key` takes with the skeleton at its rest pose:
+/// map.RestPose(key point) · key.R_world_link_neutral. A joint rotation R_joint(t) from the
+/// rest pose (robot frame) then makes the target R_joint(t) · RestPoseLinkOrientation(...).
+Eigen::Matrix3d RestPoseLinkOrientation(const OrientationKey& key, const RetargetConfig& config,
+                                        const JointMap& map);
 
 /// The built-in maps: "humanml3d" (the SMPL-like 22-joint skeleton of HumanML3D and the
 /// text-to-motion models trained on it) and "cmu" (the 31-joint CMU motion-capture BVH
@@ -105,8 +126,11 @@ JointMap BuiltInJointMap(const std::string& name);
 /// joints each map lacks.
 JointMap DetectJointMap(const HumanSkeleton& skeleton);
 
-/// Reads a YAML map `{name: ..., joints: {key_point: skeleton_joint, ...}}`; throws
-/// std::runtime_error "FILE:LINE: ..." when malformed.
+/// Reads a YAML map `{name: ..., joints: {key_point: skeleton_joint, ...}, rest_pose_rpy:
+/// {key_point: [roll, pitch, yaw], ...}}` (rest_pose_rpy optional, radians, fixed-axis
+/// roll-pitch-yaw: R = R_z(yaw) R_y(pitch) R_x(roll); see JointMap::rest_poses); throws
+/// std::runtime_error "FILE:LINE: ..." when malformed or when rest_pose_rpy names a key point
+/// that `joints` does not map.
 JointMap LoadJointMap(const std::string& path);
 
 /// Key point positions (3 × K, the order of config.key_points) at every frame. Throws
@@ -120,10 +144,15 @@ std::vector<double> RobotSegmentLengths(const RobotModel& model, const RetargetC
 
 /// Moves the key points of config.keep_out_segments out of config.keep_out_boxes, the boxes
 /// placed by the link poses X_world_link (FK of the robot): a segment's first point inside a
-/// box moves both points; a point along it inside a box moves the second point.
+/// box moves both points; a point along it, or along its extension past the second point,
+/// inside a box moves the second point. The extension goes along the segment, or along
+/// `extension_directions[s]` (world unit vectors, one per segment; a zero vector: along the
+/// segment) when given: the hand's direction when its orientation is a target, so a hand bent
+/// at the wrist is kept out as well as one continuing the forearm.
 void KeepOutOfBoxes(const RetargetConfig& config,
                     const std::vector<Eigen::Isometry3d>& X_world_link,
-                    Eigen::Matrix3Xd* key_points);
+                    Eigen::Matrix3Xd* key_points,
+                    const std::vector<Eigen::Vector3d>* extension_directions = nullptr);
 
 /// Shape adaptation (the paper's Eq. 2–3): walks the key points parents first and sets
 /// p_r[i] = p_r[parent] + (p_h[i] − p_h[parent]) / ‖p_h[i] − p_h[parent]‖ · L[i], starting from

@@ -29,33 +29,62 @@ ik_joints: [waist_yaw_joint, waist_pitch_joint, waist_roll_joint,
             right_wrist_pitch_joint]
 # orientations: robot links whose orientation follows a key point's skeleton joint rotation
 #   when the input has rotations (BVH; HumanML3D positions have none). The target is
-#   R_link = R_joint(t) * R_rest_offset, where R_joint(t) is the joint's rotation from the
-#   skeleton's rest pose (all channels zero), in the robot frame, turned with the base, and
-#   rest_offset_rpy [roll, pitch, yaw] (rad) the link's orientation at the skeleton's rest pose
-#   with the robot at q = 0. The head needs none (upright, facing forward in both). weight is
-#   the IK residual weight per radian; the GA counts an orientation error as
-#   ga.orientation_m_per_rad metres per radian.
+#   R_link(t) = R_joint(t) * R_rest_pose * R_link_neutral: R_joint(t) the joint's rotation from
+#   the skeleton's rest pose (all channels zero), in the robot frame, turned with the base;
+#   R_rest_pose the turn from the neutral pose (upright, facing +x, arms hanging at the sides,
+#   palms to the thighs, thumbs forward) to the skeleton's rest pose, a property of the skeleton
+#   kept in its joint map (`rest_pose_rpy`; the built-in maps need none, see below);
+#   R_link_neutral the link's orientation with the robot in the neutral pose: `neutral_rpy`
+#   [roll, pitch, yaw] (rad) if given, else by FK at q = 0, which is that pose for humanoid58
+#   (identity for the head and both palm links: link frames are parallel to the pelvis at
+#   q = 0, the palms face the thighs, thumbs forward, fingers down).
+#   Derivation of the hands' rest offset for the CMU skeleton (tested in retarget_test.cc): CMU
+#   131_01 at zero channels does not stand in a T-pose: its arms hang (LeftElbow and LeftWrist
+#   offsets 0 -4.25 0 and 0 -3.28 0), the fingers point down (LFingers 0 -0.66 0) and the thumbs
+#   forward and down (LThumb end 0 -0.54 0.54, +z = forward); the hand rotation is LeftWrist's
+#   (lhand's channels are all zero in the file). That is the neutral pose, so R_rest_pose is
+#   the identity and the palms' target at rest is their q = 0 orientation; the hand frame from
+#   fingers and thumb of the skeleton and the one from the robot's knuckle marker and thumb base
+#   agree to < 1 deg. A T-pose skeleton would give rest_pose_rpy {left_wrist: [1.5708, 0, 0],
+#   right_wrist: [-1.5708, 0, 0]} in its joint map.
+#   weight is the IK residual weight per radian (0: only measured and reported); the GA counts
+#   an orientation error as ga.orientation_m_per_rad metres per radian. The hands' 0.1, on
+#   131_01 (palm error mean / max, left and right; key-point error mean / max):
+#     weight 0 (measured only)  107 / 180 deg, 100 / 134 deg; 1.40 / 21.1 cm
+#     weight 0.05                22 /  81 deg,  10 / 100 deg; 1.45 / 21.1 cm
+#     weight 0.1                 21 /  77 deg,  10 / 100 deg; 1.49 / 21.2 cm
+#     weight 0.2                 18 /  70 deg,  10 /  99 deg; 1.64 / 21.2 cm
+#     weight 0.3                  9 /  38 deg,   9 /  98 deg; 2.09 / 23.3 cm, and the left hand
+#                                 is pulled into the pelvis (up to 44 mm) against the keep-out
+#   0.05-0.2 leave the gate's upper-body checks as clean as weight 0. The large maxima are
+#   wrist flexion beyond the robot's wrist (pitch +-0.61, roll +-0.96 rad).
 orientations:
-  - {key_point: head, link: head_pitch_link, weight: 0.3, rest_offset_rpy: [0, 0, 0]}
+  - {key_point: head,        link: head_pitch_link,        weight: 0.3}
+  - {key_point: left_wrist,  link: left_wrist_pitch_link,  weight: 0.1}
+  - {key_point: right_wrist, link: right_wrist_pitch_link, weight: 0.1}
 # keep_out: boxes on the robot (link frame: centre, half extents, grown by clearance_m) that
 #   the listed key-point segments are kept out of. A target point inside a box, or an elbow ->
 #   wrist segment crossing it, is moved out sideways (along the box's x or y, the shorter way)
 #   before the IK, so hands brought to the hips do not push the forearms into the pelvis (the
 #   robot's pelvis is wider than a human's at the same shoulder width). Boxes are those of the
-#   URDF collision geometry (pelvis, chest, thighs); clearance_m covers the forearm radius
-#   (0.04 m) plus a margin; the thighs' is smaller so that arms hanging at the default pose
-#   stay clear of it. A segment's optional third value carries the check past its end by that
-#   much (m) along the segment: 0.12 m past the wrist covers the hand, which has no target of
-#   its own (without it, a hand held at the hip in CMU 131_01 went 28-44 mm into the thigh).
-#   The hand's orientation is still free, so the result is sensitive to this value: on 131_01
-#   0.10 and 0.14 leave 5-40 mm finger-thigh contacts, 0.12 and 0.16 none.
+#   URDF collision geometry (pelvis, head sphere, chest, thighs); clearance_m covers the forearm
+#   radius (0.04 m) plus a margin. A segment's optional third value carries the check past its
+#   end by that much (m): the hand beyond the wrist, along the segment, or, where the hand's
+#   orientation is a target, along the hand as that target points it (a hand bent at the wrist
+#   does not continue the forearm). With the hand orientations on 131_01 the fingers found the
+#   head (right hand at 3.6 s, 18 mm: hence the head box), the pelvis and the thighs (left hand
+#   at 2.1 s, up to 46 mm, before the check followed the hand; at 5.6 s, 15 mm, with the thigh
+#   swung forward by the gait, which runs after these boxes are placed with the legs standing:
+#   hence the thighs' 0.07 clearance, which nudges arms hanging at the default pose about 1 cm
+#   outward). 0.16 m past the wrist reaches the fingertips.
 keep_out:
   boxes:
     - {link: pelvis,          center: [0, 0, 0],   half_extents: [0.11, 0.13, 0.08], clearance_m: 0.05}
+    - {link: head_pitch_link, center: [0.01, 0, 0.075], half_extents: [0.105, 0.105, 0.105], clearance_m: 0.03}
     - {link: waist_roll_link, center: [0, 0, 0.2], half_extents: [0.10, 0.13, 0.17], clearance_m: 0.03}
-    - {link: left_hip_pitch_link,  center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
-    - {link: right_hip_pitch_link, center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.05}
-  segments: [[left_elbow, left_wrist, 0.12], [right_elbow, right_wrist, 0.12]]
+    - {link: left_hip_pitch_link,  center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.07}
+    - {link: right_hip_pitch_link, center: [0, 0, -0.19], half_extents: [0.065, 0.065, 0.16], clearance_m: 0.07}
+  segments: [[left_elbow, left_wrist, 0.16], [right_elbow, right_wrist, 0.16]]
 # ga: the genetic local search after the IK (the paper's Algorithm 1). Each stage is a
 #   real-coded GA over its joints (elitist, so it never makes the fitness worse), minimising
 #   f = 1 - 1/(N+M) [sum_j exp(-|p_j - p^_j|) + sum_m exp(-orientation_m_per_rad * angle_m)]

@@ -1,11 +1,16 @@
 #include "core/motion/retarget.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "core/motion/bvh_reader.h"
 #include "core/robot/kinematics.h"
 #include "core/robot/urdf_loader.h"
 #include "tests/core/motion/humanoid58_fixture.h"
@@ -314,7 +319,7 @@ TEST(RetargetTest, HeadFollowsTheInputsHeadRotation) {
   HumanMotion motion = RobotAsHuman(30, 30.0);
   const int head_joint = motion.skeleton.Find("head");
   const int head_link = model.FindLink("head_pitch_link");
-  ASSERT_EQ(Config().orientation_keys.size(), 1u);
+  ASSERT_FALSE(Config().orientation_keys.empty());
   ASSERT_EQ(Config().orientation_keys[0].link, head_link);
   Eigen::Isometry3d X_world_root = Eigen::Isometry3d::Identity();
   X_world_root.translation() = Eigen::Vector3d(0.3, -0.2, 0.93);
@@ -350,6 +355,278 @@ TEST(RetargetTest, HeadFollowsTheInputsHeadRotation) {
   }
   EXPECT_LT(error_with, 0.1);
   EXPECT_GT(error_without, 0.3);
+}
+
+// humanoid58's config with the orientation keys on these links removed.
+RetargetConfig WithoutOrientationOf(const std::vector<std::string>& links) {
+  RetargetConfig config = Config();
+  std::erase_if(config.orientation_keys, [&](const OrientationKey& key) {
+    return std::find(links.begin(), links.end(), Humanoid().link(key.link).name) != links.end();
+  });
+  return config;
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A CMU-named stick skeleton (cm) standing as CMU's does at zero channels: arms hanging, the
+// hands continuing the forearms. Channels per joint: Hips 6, every other joint 3 (Z X Y).
+// Frames: the left elbow bent 60° forward, the left wrist twisting about the forearm by
+// twist_deg · sin(f / 8): a rotation the joint positions cannot show.
+std::string TwistingWristBvh(int frames, double twist_deg) {
+  auto joint = [](const std::string& name, const std::string& offset, const std::string& inner) {
+    return "JOINT " + name + "\n{\nOFFSET " + offset +
+           "\nCHANNELS 3 Zrotation Xrotation Yrotation\n" + inner + "}\n";
+  };
+  auto end = [](const std::string& offset) { return "End Site\n{\nOFFSET " + offset + "\n}\n"; };
+  const std::string arms =
+      joint("LeftShoulder", "18 10 0",
+            joint("LeftElbow", "0 -28 0", joint("LeftWrist", "0 -25 0", end("0 -15 0")))) +
+      joint("RightShoulder", "-18 10 0",
+            joint("RightElbow", "0 -28 0", joint("RightWrist", "0 -25 0", end("0 -15 0"))));
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n"
+      "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n" +
+      joint("LeftHip", "10 -8 0", end("0 -80 0")) + joint("RightHip", "-10 -8 0", end("0 -80 0")) +
+      joint("Chest2", "0 40 0",
+            joint("Neck", "0 15 0", joint("Head", "0 10 0", end("0 15 0"))) + arms) +
+      "}\n";
+  // 39 values: Hips 6, LeftHip 3, RightHip 3, Chest2 3, Neck 3, Head 3, LeftShoulder 3,
+  // LeftElbow 3, LeftWrist 3, RightShoulder 3, RightElbow 3, RightWrist 3.
+  std::ostringstream motion;
+  motion << "MOTION\nFrames: " << frames << "\nFrame Time: 0.033333\n";
+  for (int f = 0; f < frames; ++f) {
+    std::vector<double> v(39, 0.0);
+    v[1] = 92.0;
+    v[24 + 1] = -60.0;                          // LeftElbow Xrotation: forearm forward
+    v[27 + 2] = twist_deg * std::sin(f / 8.0);  // LeftWrist Yrotation: about the forearm
+    for (const double x : v) motion << x << ' ';
+    motion << '\n';
+  }
+  return text + motion.str();
+}
+
+// The robot-frame rotation of the twisting left wrist from its rest pose at frame f.
+Eigen::Matrix3d TwistingWristRotation(int f, double twist_deg) {
+  const Eigen::Matrix3d R_bvh =
+      (Eigen::AngleAxisd(-60.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(twist_deg * std::sin(f / 8.0) * M_PI / 180.0, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
+  return YUpToRobotFrame() * R_bvh * YUpToRobotFrame().transpose();
+}
+
+// Largest angle (deg) between the output's left palm link and `expected` per frame.
+double WorstLeftHandAngleDeg(const RetargetResult& result,
+                             const std::vector<Eigen::Matrix3d>& expected) {
+  const RobotModel& model = Humanoid();
+  const int palm = model.FindLink("left_wrist_pitch_link");
+  double worst = 0.0;
+  for (int f = 0; f < result.trajectory.num_frames(); ++f) {
+    const auto poses = ForwardKinematics(
+        model, (*result.trajectory.base_poses)[static_cast<size_t>(f)].ToIsometry(),
+        result.trajectory.positions.row(f).transpose());
+    const Eigen::Matrix3d R = poses[static_cast<size_t>(palm)].linear();
+    worst = std::max(
+        worst,
+        Eigen::AngleAxisd(R * expected[static_cast<size_t>(f)].transpose()).angle() * 180.0 / M_PI);
+  }
+  return worst;
+}
+
+TEST(RetargetTest, HandFollowsAWristTwistThePositionsCannotShow) {
+  const int frames = 40;
+  const double twist_deg = 60.0;
+  const HumanMotion motion = ReadBvh(WriteTemp("twist.bvh", TwistingWristBvh(frames, twist_deg)));
+  const JointMap map = DetectJointMap(motion.skeleton);
+  ASSERT_EQ(map.name, "cmu");
+  // The base stands facing +x (the skeleton faces BVH +z), so the expected world orientation
+  // of the palm is the wrist's rotation from the rest pose times the palm at the rest pose.
+  int left = -1;
+  for (size_t o = 0; o < Config().orientation_keys.size(); ++o) {
+    if (Humanoid().link(Config().orientation_keys[o].link).name == "left_wrist_pitch_link") {
+      left = static_cast<int>(o);
+    }
+  }
+  ASSERT_GE(left, 0) << "retarget.yaml has no left hand orientation";
+  const Eigen::Matrix3d R_rest =
+      RestPoseLinkOrientation(Config().orientation_keys[static_cast<size_t>(left)], Config(), map);
+  std::vector<Eigen::Matrix3d> expected;
+  for (int f = 0; f < frames; ++f) expected.push_back(TwistingWristRotation(f, twist_deg) * R_rest);
+
+  const RetargetResult with = Retarget(motion, Humanoid(), Config(), map);
+  const RetargetResult without =
+      Retarget(motion, Humanoid(), WithoutOrientationOf({"left_wrist_pitch_link"}), map);
+  const double worst_with = WorstLeftHandAngleDeg(with, expected);
+  const double worst_without = WorstLeftHandAngleDeg(without, expected);
+  std::printf("left palm vs the input's wrist: worst %.1f deg with the hand key, %.1f without\n",
+              worst_with, worst_without);
+  EXPECT_LT(worst_with, 5.0);
+  EXPECT_GT(worst_without, 30.0);
+  // The report measures the same thing.
+  ASSERT_EQ(with.orientation_errors.size(), Config().orientation_keys.size());
+  EXPECT_EQ(with.orientation_errors[static_cast<size_t>(left)].link, "left_wrist_pitch_link");
+  EXPECT_LT(with.orientation_errors[static_cast<size_t>(left)].max_deg, 5.0);
+  // Following the hand costs the key points next to nothing.
+  EXPECT_LT(with.mean_error_m, without.mean_error_m + 0.005);
+}
+
+TEST(RetargetTest, TheSkeletonsRestPoseGivesThePalmsRestOrientation) {
+  // All channels zero: the target is the palm's rest-pose orientation, and the robot reaches it.
+  std::string text = TwistingWristBvh(10, 0.0);
+  std::string zeros;
+  for (int i = 0; i < 39; ++i) zeros += i == 1 ? "92 " : "0 ";
+  text = text.substr(0, text.find("Frame Time"));
+  text += "Frame Time: 0.033333\n";
+  for (int f = 0; f < 10; ++f) text += zeros + "\n";
+  const std::string path = WriteTemp("rest.bvh", text);
+  const HumanMotion at_rest = ReadBvh(path);
+  const JointMap map = DetectJointMap(at_rest.skeleton);
+  const RetargetResult result = Retarget(at_rest, Humanoid(), Config(), map);
+  const RobotModel& model = Humanoid();
+  for (size_t o = 0; o < Config().orientation_keys.size(); ++o) {
+    const OrientationKey& key = Config().orientation_keys[o];
+    const Eigen::Matrix3d R_rest = RestPoseLinkOrientation(key, Config(), map);
+    const int last = result.trajectory.num_frames() - 1;
+    const auto poses = ForwardKinematics(
+        model, (*result.trajectory.base_poses)[static_cast<size_t>(last)].ToIsometry(),
+        result.trajectory.positions.row(last).transpose());
+    const double angle_deg =
+        Eigen::AngleAxisd(poses[static_cast<size_t>(key.link)].linear() * R_rest.transpose())
+            .angle() *
+        180.0 / M_PI;
+    EXPECT_LT(angle_deg, 3.0) << model.link(key.link).name;
+    EXPECT_LT(result.orientation_errors[o].max_deg, 3.0) << model.link(key.link).name;
+  }
+}
+
+TEST(RetargetTest, TheCmuRestPoseIsTheRobotsNeutralPoseForTheHands) {
+  // The derivation of the hands' rest offsets: CMU 131_01 at zero channels has its arms hanging,
+  // fingers down and thumbs forward, as humanoid58's palms at q = 0. The hand frame (fingers,
+  // thumb side) from the skeleton's finger and thumb offsets must equal the palm frame from the
+  // robot's knuckle marker and thumb base, turned by the offset the config and map give.
+  const std::string path = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/cmu/131_01.bvh";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "third-party data absent: " << path;
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string hierarchy = text.str().substr(0, text.str().find("MOTION"));
+  // One frame at the rest pose: as many zeros as the hierarchy has channels.
+  int channels = 0;
+  std::istringstream words(hierarchy);
+  for (std::string word; words >> word;) {
+    if (word == "CHANNELS") {
+      int count = 0;
+      words >> count;
+      channels += count;
+    }
+  }
+  const std::string rest_path = WriteTemp(
+      "131_01_rest.bvh", hierarchy + "MOTION\nFrames: 1\nFrame Time: 0.0083333\n" + [&] {
+        std::string zeros;
+        for (int i = 0; i < channels; ++i) zeros += "0 ";
+        return zeros + "\n";
+      }());
+  const HumanMotion rest = ReadBvh(rest_path);
+  const JointMap map = DetectJointMap(rest.skeleton);
+  ASSERT_EQ(map.name, "cmu");
+  const RobotModel& model = Humanoid();
+  const auto X_zero = ForwardKinematics(model, Eigen::Isometry3d::Identity(),
+                                        Eigen::VectorXd::Zero(model.num_positions()));
+  // Columns: fingers, thumb side (orthogonal to the fingers), their cross product.
+  auto frame = [](const Eigen::Vector3d& fingers, const Eigen::Vector3d& thumb) {
+    const Eigen::Vector3d x = fingers.normalized();
+    const Eigen::Vector3d y = (thumb - thumb.dot(x) * x).normalized();
+    Eigen::Matrix3d A;
+    A << x, y, x.cross(y);
+    return A;
+  };
+  for (const std::string side : {"left", "right"}) {
+    const std::string hand = side == "left" ? "l" : "r";
+    const std::string H = side == "left" ? "L" : "R";
+    auto p = [&](const std::string& joint) {
+      const int j = rest.skeleton.Find(joint);
+      EXPECT_GE(j, 0) << joint;
+      return Eigen::Vector3d(rest.positions_m[0].col(j));
+    };
+    // The arm hangs: elbow and wrist straight below the shoulder (no T-pose).
+    const Eigen::Vector3d shoulder = p(side == "left" ? "LeftShoulder" : "RightShoulder");
+    const Eigen::Vector3d wrist = p(side == "left" ? "LeftWrist" : "RightWrist");
+    EXPECT_GT((shoulder - wrist).normalized().z(), 0.999) << side;
+    const Eigen::Matrix3d A_human =
+        frame(p(H + "Fingers") - p(hand + "hand"), p(H + "Thumb_end") - p(H + "Thumb"));
+    const int palm = model.FindLink(side + "_wrist_pitch_link");
+    const auto marker = [&](const std::string& name) {
+      return MarkerPosition(model, X_zero, model.FindMarker(name));
+    };
+    const Eigen::Vector3d thumb_base =
+        X_zero[static_cast<size_t>(model.FindLink(H + "_thumb_proximal_yaw_link"))].translation();
+    const Eigen::Matrix3d A_robot = frame(marker(side + "_hand") - marker(side + "_wrist"),
+                                          thumb_base - marker(side + "_wrist"));
+    // The palm's orientation with the skeleton at rest, derived from the two hand frames.
+    const Eigen::Matrix3d derived =
+        A_human * A_robot.transpose() * X_zero[static_cast<size_t>(palm)].linear();
+    const OrientationKey* key = nullptr;
+    for (const OrientationKey& k : Config().orientation_keys) {
+      if (k.link == palm) key = &k;
+    }
+    ASSERT_NE(key, nullptr) << side;
+    const double angle_deg =
+        Eigen::AngleAxisd(RestPoseLinkOrientation(*key, Config(), map) * derived.transpose())
+            .angle() *
+        180.0 / M_PI;
+    EXPECT_LT(angle_deg, 1.0) << side;
+  }
+}
+
+TEST(RetargetTest, PositionsOnlyInputIsUnchangedByTheHandKeys) {
+  // HumanML3D has no rotations: the orientation keys change nothing and report nothing.
+  const HumanMotion motion = RobotAsHuman(40, 20.0);
+  ASSERT_FALSE(motion.orientations.has_value());
+  const JointMap map = DetectJointMap(motion.skeleton);
+  const RetargetResult with = Retarget(motion, Humanoid(), Config(), map);
+  const RetargetResult without =
+      Retarget(motion, Humanoid(),
+               WithoutOrientationOf({"left_wrist_pitch_link", "right_wrist_pitch_link"}), map);
+  EXPECT_TRUE(with.orientation_errors.empty());
+  EXPECT_EQ(with.trajectory.positions, without.trajectory.positions);
+  const std::string path = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/humanml3d/012314.npy";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "third-party data absent: " << path;
+  const HumanMotion real = ReadHumanMotion(path);
+  const JointMap real_map = DetectJointMap(real.skeleton);
+  const RetargetResult real_with = Retarget(real, Humanoid(), Config(), real_map);
+  const RetargetResult real_without =
+      Retarget(real, Humanoid(),
+               WithoutOrientationOf({"left_wrist_pitch_link", "right_wrist_pitch_link"}), real_map);
+  EXPECT_TRUE(real_with.orientation_errors.empty());
+  EXPECT_EQ(real_with.trajectory.positions, real_without.trajectory.positions);
+}
+
+TEST(RetargetTest, Cmu131HandsFollowTheInputWithoutLosingTheKeyPoints) {
+  const std::string path = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/cmu/131_01.bvh";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "third-party data absent: " << path;
+  const HumanMotion motion = ReadHumanMotion(path);
+  const JointMap map = DetectJointMap(motion.skeleton);
+  const RetargetResult with = Retarget(motion, Humanoid(), Config(), map);
+  RetargetConfig measured_only = Config();
+  for (OrientationKey& key : measured_only.orientation_keys) {
+    if (Humanoid().link(key.link).name != "head_pitch_link") key.weight = 0.0;
+  }
+  const RetargetResult without = Retarget(motion, Humanoid(), measured_only, map);
+  ASSERT_EQ(with.orientation_errors.size(), 3u);
+  for (size_t o = 1; o < 3; ++o) {
+    std::printf("%s: mean %.1f / max %.1f deg (measured only: %.1f / %.1f)\n",
+                with.orientation_errors[o].link.c_str(), with.orientation_errors[o].mean_deg,
+                with.orientation_errors[o].max_deg, without.orientation_errors[o].mean_deg,
+                without.orientation_errors[o].max_deg);
+    EXPECT_LT(with.orientation_errors[o].mean_deg, 30.0);
+    EXPECT_GT(without.orientation_errors[o].mean_deg, 60.0);
+  }
+  EXPECT_LT(with.mean_error_m, without.mean_error_m + 0.002);
 }
 
 TEST(RetargetTest, RefusesUnknownFileTypes) {

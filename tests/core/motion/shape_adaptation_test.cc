@@ -132,21 +132,24 @@ TEST(KeepOutTest, AForearmThroughThePelvisIsMovedOutSideways) {
         << "t " << t << ": " << p.transpose();
   }
   EXPECT_EQ(points.col(elbow), before.col(elbow));
-  // Arms hanging at the default pose are clear of every box and stay where they were.
-  EXPECT_EQ(points.col(right_wrist), before.col(right_wrist));
+  // Arms hanging at the default pose are at most nudged outward off the thigh boxes (their
+  // 0.07-m clearance covers fingers of a hand bent at the wrist).
+  const Eigen::Vector3d nudge = points.col(right_wrist) - before.col(right_wrist);
+  EXPECT_LE(nudge.y(), 0.0);
+  EXPECT_LT(nudge.norm(), 0.015);
 }
 
 TEST(KeepOutTest, TheHandPastTheWristIsKeptOutToo) {
   const RetargetConfig& config = Config();
   ASSERT_EQ(config.keep_out_extensions_m.size(), 2u);
-  EXPECT_DOUBLE_EQ(config.keep_out_extensions_m[0], 0.12);
+  EXPECT_DOUBLE_EQ(config.keep_out_extensions_m[0], 0.16);
   const auto X =
       ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), Humanoid().default_positions());
   Eigen::Matrix3Xd points = RobotKeyPoints(Humanoid().default_positions());
   const int elbow = config.Find("left_elbow");
   const int wrist = config.Find("left_wrist");
   // The forearm pointing down in front of the chest: the wrist just above the
-  // grown pelvis box (top at z = 0.13), the hand 0.12 m further on inside it.
+  // grown pelvis box (top at z = 0.13), the hand 0.16 m further on inside it.
   points.col(elbow) = Eigen::Vector3d(0.14, 0.1, 0.35);
   points.col(wrist) = Eigen::Vector3d(0.14, 0.1, 0.2);
   const Eigen::Matrix3Xd before = points;
@@ -160,11 +163,68 @@ TEST(KeepOutTest, TheHandPastTheWristIsKeptOutToo) {
   const Eigen::Vector3d direction = (points.col(wrist) - points.col(elbow)).normalized();
   // Past the moved wrist the points are where the check put them up to the change of the
   // segment's length (well under a millimetre here).
-  for (const double s : {0.0, 0.06, 0.12}) {
+  for (const double s : {0.0, 0.08, 0.16}) {
     const Eigen::Vector3d p = points.col(wrist) + s * direction;
     EXPECT_TRUE(std::abs(p.x()) >= 0.16 - 1e-4 || std::abs(p.y()) >= 0.18 - 1e-4 ||
                 std::abs(p.z()) >= 0.13 - 1e-4)
         << "s " << s << ": " << p.transpose();
+  }
+}
+
+TEST(KeepOutTest, AHandBentAtTheWristIsKeptOutAlongItsOwnDirection) {
+  const RetargetConfig& config = Config();
+  const auto X =
+      ForwardKinematics(Humanoid(), Eigen::Isometry3d::Identity(), Humanoid().default_positions());
+  Eigen::Matrix3Xd points = RobotKeyPoints(Humanoid().default_positions());
+  const int elbow = config.Find("left_elbow");
+  const int wrist = config.Find("left_wrist");
+  // The forearm pointing forward beside the pelvis box (clear of it, and so is its extension),
+  // the hand bent inward at the wrist toward -y: into the box.
+  points.col(elbow) = Eigen::Vector3d(-0.15, 0.22, 0.05);
+  points.col(wrist) = Eigen::Vector3d(0.1, 0.22, 0.05);
+  const Eigen::Vector3d hand = -Eigen::Vector3d::UnitY();
+  std::vector<Eigen::Vector3d> directions(config.keep_out_segments.size(), Eigen::Vector3d::Zero());
+  directions[0] = hand;
+  Eigen::Matrix3Xd along = points;
+  KeepOutOfBoxes(config, X, &along);
+  EXPECT_EQ(along.col(wrist), points.col(wrist));  // along the forearm: clear
+  Eigen::Matrix3Xd bent = points;
+  KeepOutOfBoxes(config, X, &bent, &directions);
+  EXPECT_NE(bent.col(wrist), points.col(wrist));
+  // Pelvis box (0.11, 0.13, 0.08) grown by 0.05: the bent hand's points are outside it.
+  for (const double s : {0.04, 0.08, 0.12, 0.16}) {
+    const Eigen::Vector3d p = bent.col(wrist) + s * hand;
+    EXPECT_TRUE(std::abs(p.x()) >= 0.16 - 1e-6 || std::abs(p.y()) >= 0.18 - 1e-6 ||
+                std::abs(p.z()) >= 0.13 - 1e-6)
+        << "s " << s << ": " << p.transpose();
+  }
+}
+
+TEST(RetargetConfigTest, OrientationKeysTakeTheLinksNeutralOrientation) {
+  const RetargetConfig& config = Config();
+  ASSERT_EQ(config.orientation_keys.size(), 3u);
+  // humanoid58's link frames are parallel to the pelvis at q = 0, its neutral pose.
+  for (const OrientationKey& key : config.orientation_keys) {
+    EXPECT_TRUE(key.R_world_link_neutral.isApprox(Eigen::Matrix3d::Identity(), 1e-12))
+        << Humanoid().link(key.link).name;
+  }
+  EXPECT_GT(config.orientation_keys[1].weight, 0.0);
+  const std::string cut =
+      "key_points:\n  - {name: pelvis, parent: \"\", robot_marker: pelvis}\n"
+      "  - {name: left_wrist, parent: pelvis, robot_marker: left_wrist}\nik_joints: []\n";
+  const std::string path = ::testing::TempDir() + "/neutral_rpy_retarget.yaml";
+  std::ofstream(path) << cut
+                      << "orientations:\n  - {key_point: left_wrist, link: left_wrist_pitch_link, "
+                         "neutral_rpy: [0, 0, 1.5707963267948966]}\n";
+  const RetargetConfig turned = LoadRetargetConfig(path, Humanoid());
+  EXPECT_TRUE((turned.orientation_keys[0].R_world_link_neutral * Eigen::Vector3d::UnitX())
+                  .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  for (const std::string bad : {"neutral_rpy: [0, 0]", "neutral_rpy: [0, x, 0]",
+                                "neutral_rpy: [0, 0, 9]", "rest_offset_rpy: [0, 0, 0]"}) {
+    std::ofstream(path)
+        << cut << "orientations:\n  - {key_point: left_wrist, link: left_wrist_pitch_link, " << bad
+        << "}\n";
+    EXPECT_THROW(LoadRetargetConfig(path, Humanoid()), std::runtime_error) << bad;
   }
 }
 
@@ -257,6 +317,36 @@ TEST(JointMapTest, BuiltInMapsFitTheRealSkeletons) {
     EXPECT_GT(p(2, Config().Find("head")), p(2, Config().Find("pelvis")) + 0.3) << motion->source;
     EXPECT_GT(p(1, Config().Find("left_shoulder")), p(1, Config().Find("right_shoulder")))
         << motion->source;
+  }
+}
+
+TEST(JointMapTest, RestPosesTurnTheNeutralPoseIntoTheSkeletonsRestPose) {
+  // A T-pose skeleton: the left arm out along +y, palm down, is R_x(+90 deg) from hanging.
+  const std::string path = ::testing::TempDir() + "/tpose_map.yaml";
+  std::ofstream(path) << "name: tpose\njoints: {left_wrist: lw, right_wrist: rw}\n"
+                         "rest_pose_rpy: {left_wrist: [1.5707963267948966, 0, 0]}\n";
+  const JointMap map = LoadJointMap(path);
+  const RetargetConfig& config = Config();
+  const OrientationKey& left = config.orientation_keys[1];
+  const OrientationKey& right = config.orientation_keys[2];
+  const Eigen::Matrix3d R_left = RestPoseLinkOrientation(left, config, map);
+  // The palm's fingers (link -z) point out along +y, its palm normal (link -y) down.
+  EXPECT_TRUE((R_left * -Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE((R_left * -Eigen::Vector3d::UnitY()).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  // Unlisted: the neutral pose; the built-in CMU map lists none (its rest pose is neutral).
+  EXPECT_TRUE(RestPoseLinkOrientation(right, config, map).isApprox(right.R_world_link_neutral));
+  EXPECT_TRUE(BuiltInJointMap("cmu").rest_poses.empty());
+  for (const std::string bad :
+       {"rest_pose_rpy: {left_wrist: [1, 2]}\n", "rest_pose_rpy: {left_wrist: [1, nan, 0]}\n",
+        "rest_pose_rpy: {head: [0, 0, 0]}\n", "rest_pose_rpy: [0, 0, 0]\n"}) {
+    std::ofstream(path) << "name: tpose\njoints: {left_wrist: lw}\n" << bad;
+    try {
+      LoadJointMap(path);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr(path + ":")) << bad;
+      EXPECT_THAT(e.what(), HasSubstr("rest_pose_rpy")) << bad;
+    }
   }
 }
 
