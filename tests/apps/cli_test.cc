@@ -387,5 +387,33 @@ TEST_F(CliTest, ValidateRetargetsHumanMotionAndABadFileDoesNotStopTheBatch) {
   }
 }
 
+TEST_F(CliTest, RetargetReportsTheHeadAndHandOrientationErrors) {
+  const std::string bvh = std::string(REHEARSE_SHARED_DATA_DIR) + "/motions/cmu/131_01.bvh";
+  if (!fs::exists(bvh)) GTEST_SKIP() << "third-party data absent: " << bvh;
+  // A joint map whose rest pose is malformed is refused with the file and line.
+  const std::string bad_map = Write("bad_map.yaml",
+                                    "name: rig\njoints: {left_wrist: lw}\nrest_pose_rpy:\n"
+                                    "  left_wrist: [0, 0]\n");
+  const CliRun refused =
+      Rehearse("retarget " + bvh + " -o " + (dir_ / "x.csv").string() + " --joint-map " + bad_map);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("bad_map.yaml:4: key 'rest_pose_rpy.left_wrist'"));
+  const std::string report = (dir_ / "retarget.json").string();
+  const CliRun run =
+      Rehearse("retarget " + bvh + " -o " + (dir_ / "out.csv").string() + " --report " + report);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("orientation error head_pitch_link (head, weight 0.30)"));
+  EXPECT_THAT(run.output, HasSubstr("orientation error left_wrist_pitch_link (left_wrist"));
+  EXPECT_THAT(run.output, HasSubstr("orientation error right_wrist_pitch_link (right_wrist"));
+  std::ifstream in(report);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["orientation_errors"].size(), 3u);
+  for (const auto& error : json["orientation_errors"]) {
+    EXPECT_GT(error["weight"].get<double>(), 0.0);
+    EXPECT_LT(error["mean_deg"].get<double>(), 30.0) << error.dump();
+    EXPECT_GE(error["max_deg"].get<double>(), error["mean_deg"].get<double>());
+  }
+}
+
 }  // namespace
 }  // namespace rehearse::apps
