@@ -537,8 +537,10 @@ void KeepOutOfBoxes(const RetargetConfig& config,
       if (directed) {
         for (const double t : {0.25, 0.5, 0.75, 1.0}) p_b += push(p_a + t * (p_b - p_a)) / t;
         // Past the end along a fixed direction: moving the end moves the point as much.
+        const double extension_m =
+            s < config.keep_out_extensions_m.size() ? config.keep_out_extensions_m[s] : 0.0;
         for (const double past : {0.25, 0.5, 0.75, 1.0}) {
-          p_b += push(p_b + past * extension * length * (*extension_directions)[s]);
+          p_b += push(p_b + past * extension_m * (*extension_directions)[s]);
         }
         continue;
       }
