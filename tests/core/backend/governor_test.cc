@@ -14,18 +14,9 @@ namespace rehearse::core {
 namespace {
 
 using testing::RecordingBackend;
+using testing::UniformLimits;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-JointLimits UniformLimits(int n, double lo, double hi, double v, double a) {
-  JointLimits limits;
-  limits.lower = Eigen::VectorXd::Constant(n, lo);
-  limits.upper = Eigen::VectorXd::Constant(n, hi);
-  limits.velocity = Eigen::VectorXd::Constant(n, v);
-  limits.acceleration = Eigen::VectorXd::Constant(n, a);
-  limits.effort = Eigen::VectorXd::Constant(n, 10.0);
-  return limits;
-}
 
 // Checks every command the backend accepted against the band, speed and acceleration limits.
 // Returns the number of commands checked; fails the test at the first breach.

@@ -11,15 +11,7 @@ namespace {
 
 using testing::RecordingBackend;
 
-JointLimits Limits(int n) {
-  JointLimits limits;
-  limits.lower = Eigen::VectorXd::Constant(n, -2.0);
-  limits.upper = Eigen::VectorXd::Constant(n, 2.0);
-  limits.velocity = Eigen::VectorXd::Constant(n, 3.0);
-  limits.acceleration = Eigen::VectorXd::Constant(n, 100.0);
-  limits.effort = Eigen::VectorXd::Constant(n, 1.0);
-  return limits;
-}
+JointLimits Limits(int n) { return testing::UniformLimits(n, -2.0, 2.0, 3.0, 100.0, 1.0); }
 
 GovernorOptions Options(double rate_hz) {
   GovernorOptions options;

@@ -6,8 +6,22 @@
 #include <Eigen/Core>
 
 #include "core/backend/backend.h"
+#include "core/backend/governor.h"
 
 namespace rehearse::core::testing {
+
+/// The same limits for each of `n` joints: positions [lo, hi], speed v, acceleration a, effort
+/// `effort`.
+inline JointLimits UniformLimits(int n, double lo, double hi, double v, double a,
+                                 double effort = 10.0) {
+  JointLimits limits;
+  limits.lower = Eigen::VectorXd::Constant(n, lo);
+  limits.upper = Eigen::VectorXd::Constant(n, hi);
+  limits.velocity = Eigen::VectorXd::Constant(n, v);
+  limits.acceleration = Eigen::VectorXd::Constant(n, a);
+  limits.effort = Eigen::VectorXd::Constant(n, effort);
+  return limits;
+}
 
 /// An ideal device for governor tests: it measures exactly what it was last commanded (or
 /// `start` before the first command), and keeps every command it accepted. Freshness and fault
