@@ -174,6 +174,11 @@ PathRetiming RetimeBasePath(const std::vector<GaitSegment>& segments, double fps
     const auto i = static_cast<size_t>(f);
     u[i] = std::min(u[i], u[i - 1] + rate_at(u[i - 1]));
   }
+  // That may have lowered the frames before the end hold: the hold stays still.
+  if (frozen) {
+    for (int f = n - hold; f < n; ++f)
+      u[static_cast<size_t>(f)] = u[static_cast<size_t>(n - 1 - hold)];
+  }
   result.source_frame = u;
 
   // The robot's segments: runs of frames in the same input segment, or in a hold.
