@@ -10,6 +10,7 @@
 #include <Eigen/Sparse>
 
 #include "core/behaviour/yaml_input.h"
+#include "core/motion/frame_series.h"
 #include "core/motion/leg_ik.h"
 #include "core/robot/kinematics.h"
 
@@ -41,8 +42,6 @@ double Bump(double s) {
   return 64.0 * u * u * u;
 }
 
-double Yaw(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
 Eigen::Vector2d Rotate(double yaw, const Eigen::Vector2d& v) { return Eigen::Rotation2Dd(yaw) * v; }
 
 struct FootPose {
@@ -70,30 +69,6 @@ FootPose FootAt(const FootPose& start, const std::vector<const Footstep*>& steps
     pose.yaw = step->to_yaw_rad;
   }
   return pose;
-}
-
-// Centred moving average over ±half frames, shrinking at the ends.
-template <typename T>
-std::vector<T> MovingAverage(const std::vector<T>& values, int half) {
-  std::vector<T> out(values.size());
-  const int n = static_cast<int>(values.size());
-  for (int i = 0; i < n; ++i) {
-    const int w = std::min({half, i, n - 1 - i});
-    T sum = values[static_cast<size_t>(i - w)];
-    for (int k = i - w + 1; k <= i + w; ++k) sum = sum + values[static_cast<size_t>(k)];
-    out[static_cast<size_t>(i)] = sum * (1.0 / (2 * w + 1));
-  }
-  return out;
-}
-
-// Linear interpolation of per-frame values at time t (frame i at t0 + i dt).
-template <typename T>
-T AtTime(const std::vector<T>& values, double t0, double dt, double t) {
-  const double x = std::clamp((t - t0) / dt, 0.0, static_cast<double>(values.size() - 1));
-  const auto i = static_cast<size_t>(std::floor(x));
-  const size_t j = std::min(i + 1, values.size() - 1);
-  const double s = x - static_cast<double>(i);
-  return values[i] * (1.0 - s) + values[j] * s;
 }
 
 double Check(const std::string& file, const YAML::Node& node, const std::string& key, double min,
@@ -245,7 +220,7 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
   for (int l = 0; l < 2; ++l) {
     X_root_stance[l] = legs[l].SolePose(q_default);
     stance_xy[l] = X_root_stance[l].translation().head<2>();
-    stance_yaw[l] = Yaw(X_root_stance[l].linear());
+    stance_yaw[l] = YawOf(X_root_stance[l].linear());
     R_yaw_sole[l] = Eigen::AngleAxisd(-stance_yaw[l], Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                     X_root_stance[l].linear();
   }
@@ -320,7 +295,7 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     for (int f = a; f <= b; ++f) {
       const BasePose& base = (*bases)[static_cast<size_t>(f)];
       path.push_back(base.position_m.head<2>());
-      const double yaw = Yaw(base.orientation.toRotationMatrix());
+      const double yaw = YawOf(base.orientation.toRotationMatrix());
       heading.push_back(heading.empty()
                             ? yaw
                             : heading.back() + std::remainder(yaw - heading.back(), 2.0 * M_PI));
@@ -371,7 +346,7 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
     // Footholds.
     const BasePose& base_a = (*bases)[static_cast<size_t>(a)];
     const BasePose& base_b = (*bases)[static_cast<size_t>(b)];
-    const double yaw_a = Yaw(base_a.orientation.toRotationMatrix());
+    const double yaw_a = YawOf(base_a.orientation.toRotationMatrix());
     const double yaw_b = heading.back();
     FootPose start[2];
     FootPose end[2];
@@ -400,8 +375,8 @@ GaitCycleResult ApplyGaitCycle(const RobotModel& model, const GaitParameters& pa
       if (k <= n - 2) {
         // Where the base will be half-way through this foot's own single support.
         const double t_mid = step.land_s + f_ds * step_s + 0.5 * single_s;
-        const Eigen::Vector2d p = AtTime(path_mean, t_a, dt, t_mid);
-        const double yaw = AtTime(heading_mean, t_a, dt, t_mid);
+        const Eigen::Vector2d p = Interpolate(path_mean, (t_mid - t_a) / dt);
+        const double yaw = Interpolate(heading_mean, (t_mid - t_a) / dt);
         const double side = stance_xy[step.foot].y() >= 0.0 ? 0.5 : -0.5;
         to = {
             p + Rotate(yaw, Eigen::Vector2d(stance_xy[step.foot].x(), side * params.step_width_m)),

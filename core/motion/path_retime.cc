@@ -6,52 +6,9 @@
 
 #include <Eigen/Geometry>
 
+#include "core/motion/frame_series.h"
+
 namespace rehearse::core {
-namespace {
-
-// Centred moving average over ±half samples, the window shrinking at the ends.
-std::vector<double> MovingAverage(const std::vector<double>& values, int half) {
-  const int n = static_cast<int>(values.size());
-  std::vector<double> out(values.size());
-  for (int i = 0; i < n; ++i) {
-    const int w = std::min({half, i, n - 1 - i});
-    double sum = 0.0;
-    for (int k = i - w; k <= i + w; ++k) sum += values[static_cast<size_t>(k)];
-    out[static_cast<size_t>(i)] = sum / (2 * w + 1);
-  }
-  return out;
-}
-
-// Centred moving average over ±half samples, the ends extended by their values: unlike a
-// shrinking window this never turns a swing near the ends into a fast drift.
-std::vector<double> PaddedAverage(const std::vector<double>& values, int half) {
-  const int n = static_cast<int>(values.size());
-  std::vector<double> out(values.size());
-  for (int i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (int k = i - half; k <= i + half; ++k) {
-      sum += values[static_cast<size_t>(std::clamp(k, 0, n - 1))];
-    }
-    out[static_cast<size_t>(i)] = sum / (2 * half + 1);
-  }
-  return out;
-}
-
-// Linear interpolation of per-frame values at fractional frame x.
-double At(const std::vector<double>& values, double x) {
-  x = std::clamp(x, 0.0, static_cast<double>(values.size() - 1));
-  const auto i = static_cast<size_t>(std::floor(x));
-  const size_t j = std::min(i + 1, values.size() - 1);
-  const double s = x - static_cast<double>(i);
-  return values[i] * (1.0 - s) + values[j] * s;
-}
-
-double Yaw(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
-}
-
-}  // namespace
 
 PathRetiming RetimeBasePath(const std::vector<GaitSegment>& segments, double fps,
                             const PathRetimeLimits& limits, std::vector<BasePose>* bases) {
@@ -85,7 +42,7 @@ PathRetiming RetimeBasePath(const std::vector<GaitSegment>& segments, double fps
     const auto i = static_cast<size_t>(f);
     x[i] = source[i].position_m.x();
     y[i] = source[i].position_m.y();
-    const double a = Yaw(source[i].orientation);
+    const double a = YawOf(source[i].orientation.toRotationMatrix());
     yaw[i] = f == 0 ? a : yaw[i - 1] + std::remainder(a - yaw[i - 1], 2.0 * M_PI);
   }
   // Averaged over a step first: the pelvis sways and the hips swing within every step, and
@@ -134,7 +91,7 @@ PathRetiming RetimeBasePath(const std::vector<GaitSegment>& segments, double fps
   const int start_hold = moving(0) ? std::min(hold, n) : 0;
   // Input frames per robot frame at input frame x.
   auto rate_at = [&](double frame) {
-    const double d = At(demand, frame);
+    const double d = Interpolate(demand, frame);
     return d * limits.catch_up_rate > 1.0 ? 1.0 / d : limits.catch_up_rate;
   };
   std::vector<double> u(static_cast<size_t>(n), 0.0);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/motion/bvh_reader.h"
+#include "core/motion/frame_series.h"
 #include "core/motion/gait_cycle.h"
 #include "core/motion/genetic_search.h"
 #include "core/motion/npy_reader.h"
@@ -169,9 +170,8 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
     double offset_yaw = 0.0;
     if (first > 0) {
       const BasePose& before = bases[first - 1];
-      const Eigen::Matrix3d R = before.orientation.toRotationMatrix();
       start_xy = before.position_m.head<2>();
-      offset_yaw = std::atan2(R(1, 0), R(0, 0)) - heading[first];
+      offset_yaw = YawOf(before.orientation.toRotationMatrix()) - heading[first];
     }
     const Eigen::Rotation2Dd turn(offset_yaw);
     for (int f = segment.first_frame; f <= segment.last_frame; ++f) {
@@ -281,8 +281,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
     // and the human's (the base holds its heading while standing), so the upper body keeps its
     // pose relative to the pelvis.
     const Eigen::Matrix3d R_base = bases[static_cast<size_t>(f)].orientation.toRotationMatrix();
-    const double heading_offset =
-        std::atan2(R_base(1, 0), R_base(0, 0)) - yaw[static_cast<size_t>(f)];
+    const double heading_offset = YawOf(R_base) - yaw[static_cast<size_t>(f)];
     const Eigen::Matrix3Xd& p_human = human[static_cast<size_t>(f)];
     const Eigen::Vector3d p_human_root = p_human.col(0);
     const Eigen::Matrix3Xd turned =
@@ -414,8 +413,7 @@ RetargetResult Retarget(const HumanMotion& motion, const RobotModel& model,
       // limits again.
       std::vector<double> robot_yaw;
       for (const BasePose& base : bases) {
-        const Eigen::Matrix3d R = base.orientation.toRotationMatrix();
-        robot_yaw.push_back(std::atan2(R(1, 0), R(0, 0)));
+        robot_yaw.push_back(YawOf(base.orientation.toRotationMatrix()));
       }
       RetargetOptions limit_only = options;
       limit_only.base_heading_smoothing_s = 0.0;
